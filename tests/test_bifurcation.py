@@ -698,14 +698,15 @@ def test_the_nonlinear_sweep_runs_its_rows_on_the_study_workers():
     whose linear model has no Hopf point in the range say so in their row (fast rows:
     the branch never starts)."""
     from railsym.nonlinear.continuation import Settings
-    from railsym.nonlinear.system import Profiles
+    from railsym.nonlinear.system import Contact, Profiles
     from railsym.studies.nonlinear import Case, nonlinear_sweep
 
     v = vehicle("wheelset_restrained")
     settings = Settings(points=5, speed_range=(5 * KMH, 300 * KMH))
     profiles = Profiles("S1002", "60E1", "standard")
-    case = Case(model=v.name, params=v.params, profiles=profiles, creep="linear", friction=None,
-                surface=None, smoothing=1e-4, settings=settings)  # fmt: skip
+    contact = Contact(profiles=profiles, creep="linear", friction=None, surface=None,
+                      smoothing=1e-4)  # fmt: skip
+    case = Case(model=v.name, params=v.params, contact=contact, settings=settings)
     values = [8e6, 1e7, 1.2e7]
     result = nonlinear_sweep(case, "restraint_yaw_stiffness", values, workers=2)
     assert [r["value"] for r in result.rows] == values
@@ -755,6 +756,24 @@ def test_just_past_a_fold_the_unstable_orbits_below_the_last_stable_one_keep_it(
     assert b.nonlinear_critical_speed() is None  # on below the fold, unstable: may come lower
 
 
+def smoothed_branch():
+    """The restrained wheelset's whole branch on the commands' table (S1002/60E1 at
+    1435 mm, the default set's 460 mm rolling radius) smoothed as they smooth it."""
+    if "smoothed" not in _CACHE:
+        from railsym.cli.bifurcation import CONTACT_SMOOTHING_MM
+        from railsym.nonlinear.system import Profiles
+
+        restrained = vehicle("wheelset_restrained")
+        table = Profiles("S1002", "60E1", "standard").table(restrained)
+        smoothed = NonlinearVehicle(
+            restrained, table=table, contact_smoothing=CONTACT_SMOOTHING_MM * 1e-3
+        )
+        hopf = hopf_point(smoothed, linear_critical_speed(smoothed))
+        settings = Settings(points=110, start_amplitude=2e-5)
+        _CACHE["smoothed"] = follow(smoothed, hopf, settings=settings)
+    return _CACHE["smoothed"]
+
+
 def test_critical_speed_method_fold_gives_the_branchs_fold(capsys):
     """`critical-speed --nonlinear --method fold`: a ramp, then the stretch from its cycle
     to the fold, on the command's default smoothing (0.1 mm): the fold of the whole
@@ -763,16 +782,7 @@ def test_critical_speed_method_fold_gives_the_branchs_fold(capsys):
     1 km/h), with the Lyapunov kind."""
     import json
 
-    from railsym.cli.bifurcation import CONTACT_SMOOTHING_MM
-    from railsym.nonlinear.system import Profiles
-
-    restrained = vehicle("wheelset_restrained")
-    table = Profiles("S1002", "60E1", "standard").table(restrained)  # the command's table
-    smoothed = NonlinearVehicle(
-        restrained, table=table, contact_smoothing=CONTACT_SMOOTHING_MM * 1e-3
-    )
-    hopf = hopf_point(smoothed, linear_critical_speed(smoothed))
-    full = follow(smoothed, hopf, settings=Settings(points=110, start_amplitude=2e-5))
+    full = smoothed_branch()
     code, out, _ = run(
         capsys,
         "critical-speed", "--model", "wheelset_restrained", "--nonlinear",

@@ -6,6 +6,7 @@ import pytest
 from conftest import needs_compiler, run
 from test_bifurcation import branch, wheelset
 
+from railsym.nonlinear.fold import Search
 from railsym.present.hunting import HuntingOptions, hunting_section
 from railsym.units import KMH
 
@@ -18,7 +19,10 @@ def test_the_section_states_the_fold_of_the_branch():
     nonlinear = wheelset(True)
     figures = {}
     options = HuntingOptions(
-        creep="linear", frictions=(0.4,), smoothing=0.0, start_fractions=(0.5,), kick=3e-3
+        creep="linear",
+        frictions=(0.4,),
+        smoothing=0.0,
+        search=Search(start_fractions=(0.5,), kick=3e-3),
     )
     lines = hunting_section(nonlinear.linear, nonlinear.table, options, figures)
     text = "\n".join(lines)

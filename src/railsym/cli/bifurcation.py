@@ -21,7 +21,7 @@ from .common import (
     range_option,
 )
 from .options import add, count, refuse_unused
-from .simulate import _contact_options, _law, _table, base_vehicle
+from .simulate import _contact_options, base_vehicle, nonlinear_contact
 
 MAX_BRANCH_POINTS = 400
 #: Default width [mm] over which the contact table is smoothed for a branch
@@ -81,18 +81,8 @@ def setup(args):
     """(nonlinear vehicle, Hopf point, linear CriticalSpeed) of the options, every input
     checked; None after a dry run."""
     from ..nonlinear.continuation import ContinuationError, start_point
-    from ..nonlinear.system import NonlinearVehicle
 
-    vehicle = base_vehicle(args)
-    name, friction, surface = _law(args)
-    nonlinear = NonlinearVehicle(
-        vehicle,
-        table=_table(args, vehicle),
-        creep=name,
-        friction=friction,
-        surface=surface,
-        contact_smoothing=args.contact_smoothing * 1e-3,
-    )
+    nonlinear = nonlinear_contact(args).on(base_vehicle(args))
     if not args.start_amplitude > 0:
         raise InputError("--start-amplitude must be > 0")
     if dry_run(args):
@@ -364,7 +354,9 @@ def time_domain_verdict(args, nonlinear, hopf, linear, speeds):
     result, start = _ramp(args, nonlinear, speeds)
     stopped = "" if result.speed else f"hunting did not stop above {speeds[1] / KMH:g} km/h"
     if args.method == "fold":
-        return found | _fold(nonlinear, hopf, result, stopped) | {"start": start.as_dict()}
+        return (
+            found | _fold(nonlinear, hopf, result, stopped, args.kick) | {"start": start.as_dict()}
+        )
     return found | {
         "ramp_rate_km_h_per_s": args.ramp_rate,
         "nonlinear_critical_speed_km_h": rounded_km_h(result.speed),
@@ -375,38 +367,25 @@ def time_domain_verdict(args, nonlinear, hopf, linear, speeds):
     }
 
 
-def _fold(nonlinear, hopf, caught, stopped):
-    """The fold from the ramp's cycle (railsym.nonlinear.fold): its speed is the
-    nonlinear critical speed where the stretch passed it with no doubt."""
-    from ..nonlinear.continuation import ContinuationError
-    from ..nonlinear.fold import fold_from_ramp
+def _fold(nonlinear, hopf, caught, stopped, kick):
+    """The fold from the ramp's cycle (railsym.nonlinear.fold.verdict)."""
+    from ..nonlinear.fold import verdict
     from ..nonlinear.verdict import events_as_read, rounded_km_h
 
     out = {"ramp_rate_km_h_per_s": caught.rate / KMH, "ramp": caught.as_dict()}
-    try:
-        stretch = fold_from_ramp(nonlinear, hopf, caught)
-    except ContinuationError as exc:
-        return out | {
-            "nonlinear_critical_speed_km_h": None,
-            "partial": True,
-            "stopped": stopped or str(exc),
-        }
-    speed = stretch.nonlinear_critical_speed()
-    events = events_as_read(stretch)
-    reason = (
-        stretch.reason
-        if speed is not None
-        else "; ".join(
-            [why for _, why in stretch.doubts] + [stretch.reason or "no fold bounds a stable cycle"]
-        )
-    )
+    found = verdict(nonlinear, hopf, caught, kick)
+    out |= {
+        "nonlinear_critical_speed_km_h": rounded_km_h(found.speed),
+        "partial": found.speed is None,
+        "stopped": found.reason,
+    }
+    if found.stretch is None:
+        return out | {"stopped": stopped or found.reason}
+    stretch = found.stretch
     return out | {
-        "nonlinear_critical_speed_km_h": rounded_km_h(speed),
-        "partial": speed is None,
-        "stopped": reason,
         "fold": {
             "orbits": len(stretch.orbits),
-            "events": events,
+            "events": events_as_read(stretch),
             "doubts": [w for _, w in stretch.doubts],
         },
     }

@@ -196,6 +196,21 @@ def profiles_of(args):
     )
 
 
+def nonlinear_contact(args):
+    """The nonlinear contact of the profile, creep and smoothing options
+    (railsym.studies.nonlinear.Contact)."""
+    from ..nonlinear.system import Contact
+
+    law, friction, surface = _law(args)
+    return Contact(
+        profiles=profiles_of(args),
+        creep=law,
+        friction=friction,
+        surface=surface,
+        smoothing=args.contact_smoothing * 1e-3,
+    )
+
+
 def _law(args):
     if args.creep_law != "polach":
         refuse_unused(args, "--surface", "without --creep-law polach")

@@ -534,7 +534,7 @@ def _nonlinear_case(args):
     """(Case, values) of sweep --nonlinear's options, every option checked."""
     from ..nonlinear.continuation import Settings
     from ..studies.nonlinear import Case
-    from .simulate import _law, base_vehicle, profiles_of
+    from .simulate import base_vehicle, nonlinear_contact
 
     if args.map or args.amplitudes is not None:
         raise InputError(
@@ -544,7 +544,6 @@ def _nonlinear_case(args):
     if args.parameter is None or (args.values is None and args.percent is None):
         raise InputError("sweep --nonlinear needs --parameter and its --values (or --percent)")
     vehicle = base_vehicle(args)
-    law, friction, surface = _law(args)
     settings = Settings(
         points=args.points,
         speed_range=tuple(args.speed_range),
@@ -553,11 +552,7 @@ def _nonlinear_case(args):
     case = Case(
         model=vehicle.name,
         params=vehicle.params,
-        profiles=profiles_of(args),
-        creep=law,
-        friction=friction,
-        surface=surface,
-        smoothing=args.contact_smoothing * 1e-3,
+        contact=nonlinear_contact(args),
         settings=settings,
         backend=args.backend,
     )

@@ -80,8 +80,9 @@ def _study_command(command):
     p = command(
         "study",
         "linear critical speed of many parameter sets (Monte Carlo, grid or one-at-a-time), "
-        "written in chunks to DIR/study.csv (or DIR/study.parquet); rerun to resume, or "
-        "with more --samples to extend",
+        "or with --nonlinear and profiles their nonlinear critical speed, written in chunks "
+        "to DIR/study.csv (or DIR/study.parquet); rerun to resume, or with more --samples to "
+        "extend",
         cmd_study,
     )
     analysis_options(p)
@@ -107,8 +108,9 @@ def _study_command(command):
     add(p, "--levels", type=count(2, MAX_LEVELS, "--levels"), default=5, metavar="N",
         help="grid / one-at-a-time levels (default 5)")  # fmt: skip
     add(p, "--seed", kind="seed", default=0, help="random seed of Monte Carlo (default 0)")
-    add(p, "--chunk", type=count(1, MAX_CHUNK, "--chunk"), default=50, metavar="N",
-        help="rows per written chunk (default 50)")  # fmt: skip
+    add(p, "--chunk", type=count(1, MAX_CHUNK, "--chunk"), metavar="N",
+        help=f"rows per written chunk (default {LINEAR_CHUNK}; with --nonlinear, whose rows "
+        f"take seconds each, the workers but at least {NONLINEAR_CHUNK})")  # fmt: skip
     add(
         p,
         "--format",
@@ -118,8 +120,65 @@ def _study_command(command):
         help="result table: DIR/study.csv, or a Parquet folder DIR/study.parquet with typed "
         "columns for large studies (needs pyarrow: pip install 'railsym[parquet]')",
     )
+    nonlinear_study_options(p)
     worker_options(p)
     output_option(p)
+
+
+#: Rows per written chunk of a study, and the least of a nonlinear one.
+LINEAR_CHUNK, NONLINEAR_CHUNK = 50, 4
+#: The options of study --nonlinear (refused without it).
+NONLINEAR_STUDY_OPTIONS = (
+    "--creep-law",
+    "--friction",
+    "--surface",
+    "--contact-smoothing",
+    "--kick",
+    "--ramp-rate",
+)
+
+
+def nonlinear_study_options(p):
+    """--nonlinear and its contact and search options (railsym.studies.nonlinear.FoldRows)."""
+    from ..nonlinear.fold import Search
+    from ..units import KMH
+    from .bifurcation import CONTACT_SMOOTHING_MM
+    from .simulate import _contact_options
+
+    p.add_argument(
+        "--nonlinear",
+        action="store_true",
+        help="each row's nonlinear critical speed on the profiles (--wheel, --rail, "
+        "--gauge), beside its linear critical speed and Hopf point: the fold of the large "
+        "stable cycles, found from a ramp's cycle (as critical-speed --nonlinear --method "
+        "fold); seconds a row",
+    )
+    _contact_options(p)
+    add(
+        p,
+        "--contact-smoothing",
+        kind="smoothing",
+        default=CONTACT_SMOOTHING_MM,
+        metavar="MM",
+        help="with --nonlinear: half-width [mm] the contact table is smoothed over, 0 to 5 "
+        f"(default {CONTACT_SMOOTHING_MM:g}, as railsym bifurcation)",
+    )
+    search = Search()
+    add(
+        p,
+        "--kick",
+        kind="kick",
+        help="with --nonlinear: the ramp's lateral kick of the leading wheelset (default "
+        f"{search.kick_fraction:g} of the flange clearance)",
+    )
+    add(
+        p,
+        "--ramp-rate",
+        kind="ramp_rate",
+        default=search.rate / KMH,
+        help="with --nonlinear: the ramp's deceleration [km/h per s] before the fold is "
+        f"followed from its cycle (default {search.rate / KMH:g})",
+    )
 
 
 def worker_options(p, *, when=""):
@@ -155,8 +214,17 @@ def cmd_study(args):
     from ..studies import study
 
     _refuse_unused_design_options(args)
-    vehicle = load_vehicle(args)
+    if args.nonlinear:
+        vehicle, evaluate = _fold_rows(args)
+    else:
+        for option in NONLINEAR_STUDY_OPTIONS:
+            refuse_unused(args, option, "without --nonlinear")
+        vehicle, evaluate = load_vehicle(args), study.LinearRows(args.speed_range)
     variation = study.parse_variation(args.vary, vehicle.model)
+    if args.nonlinear:
+        from ..studies.nonlinear import refuse_table_parameters
+
+        refuse_table_parameters(evaluate.contact, variation, "--vary")
     plan = study.design(
         vehicle,
         args.design,
@@ -168,13 +236,16 @@ def cmd_study(args):
     study.check_table_format(args.format)
     if dry_run(args):
         return 0
+    chunk = args.chunk
+    if chunk is None:
+        chunk = max(NONLINEAR_CHUNK, args.workers) if args.nonlinear else LINEAR_CHUNK
     with bar(len(plan.rows), "study", quiet=args.quiet) as advance:
         path, done = study.run(
             vehicle,
             plan,
             args.output,
-            speed_range=args.speed_range,
-            chunk=args.chunk,
+            evaluate=evaluate,
+            chunk=chunk,
             progress=advance,
             workers=args.workers,
             scheduler=args.scheduler,
@@ -188,12 +259,35 @@ def cmd_study(args):
     }
     if args.json:
         print_json(summary, args)
-    else:
-        print_contact(args)
-        print(
-            f"{path}: {len(plan.rows)} rows ({done} run now, {len(plan.rows) - done} already there)"
-        )
+        return 0
+    print_contact(args)
+    if args.nonlinear:
+        print(evaluate.contact.words())
+    print(f"{path}: {len(plan.rows)} rows ({done} run now, {len(plan.rows) - done} already there)")
     return 0
+
+
+def _fold_rows(args):
+    """(vehicle, FoldRows) of study --nonlinear's options, the base set's nonlinear
+    vehicle built once so that what no row could run is refused before any row."""
+    from ..nonlinear.fold import Search
+    from ..studies.nonlinear import FoldRows
+    from ..units import KMH
+    from .simulate import base_vehicle, nonlinear_contact
+
+    vehicle = base_vehicle(args)
+    contact = nonlinear_contact(args)
+    if contact.profiles is None:
+        raise InputError(
+            "study --nonlinear needs the profiles (--wheel, --rail and --gauge): the speed it "
+            "states is the fold of the flange-bounded cycles; on the linear model's cone use "
+            "sweep --nonlinear or critical-speed --nonlinear"
+        )
+    contact.on(vehicle)
+    how = Search(rate=args.ramp_rate * KMH)
+    if args.kick is not None:
+        how = Search(rate=how.rate, kick=args.kick, kick_fraction=None)
+    return vehicle, FoldRows(contact=contact, speed_range=tuple(args.speed_range), how=how)
 
 
 def _calibration(args, vehicle):

@@ -18,10 +18,11 @@ stretch of the branch. Like every branch it says nothing of cycles on other bran
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..units import KMH
 from .continuation import (
     Branch,
     Continuation,
@@ -31,8 +32,11 @@ from .continuation import (
     find_events,
     tangent,
 )
+from .inputs import SPEED_BOUNDS
 from .periodic import OrbitError
+from .ramp import RampDiverged, ramp
 from .simulate import leading_coordinate
+from .system import flange_clearance
 from .verdict import doubts
 
 #: The cycle is taken from the ramp this fraction above the speed where hunting stopped.
@@ -95,3 +99,85 @@ def _caught_cycle(system, caught, margin):
     x0 = np.array(run.states[j], dtype=float)
     x0[system.n + system.k] = 0.0
     return np.r_[x0, run.time[j] - run.time[i], speeds[j]] / system.reference
+
+
+@dataclass(frozen=True, kw_only=True)
+class Search:
+    """How a vehicle's fold is searched for without a start speed given: a ramp from the
+    first of `start_fractions` of the Hopf speed where a kick of `kick_fraction` of the
+    flange clearance (or `kick` [m]: without a flange, or `kick_fraction` None) hunts
+    down to below 90 % of the start, at `rate` [m/s^2] down to `end_fraction` of the
+    Hopf speed; then the fold from its cycle. icf37 at mu 0.2 does not hunt from 0.8 of
+    its Hopf speed, where the kick falls outside the large cycles' basin, but does from
+    0.95 (README); the lower starts are for a vehicle whose hunting there climbs the
+    flange (the restrained wheelset at 9.6 MN m/rad from 0.8 of 591 km/h)."""
+
+    start_fractions: tuple = (0.8, 0.95, 1.1, 0.6, 0.45)
+    end_fraction: float = 0.2
+    kick_fraction: float | None = 0.8
+    kick: float = 5e-3
+    rate: float = 5 * KMH
+
+
+@dataclass(frozen=True)
+class Found:
+    """A search's outcome: the ramp it used (RampResult) and its kick [m], the stretch
+    to the fold (a Branch; None where none started) and the nonlinear critical speed
+    [m/s] (None: not stated, `reason` says why)."""
+
+    caught: object
+    kick: float
+    stretch: object
+    speed: float | None
+    reason: str
+
+
+def search(vehicle, hopf, *, how=Search()):
+    """The fold of `vehicle`'s large stable cycles from its Hopf point (Search): Found."""
+    clearance = flange_clearance(vehicle)
+    by_clearance = clearance is not None and how.kick_fraction is not None
+    kick = how.kick_fraction * clearance if by_clearance else how.kick
+    caught, diverged = None, ""
+    low, high = SPEED_BOUNDS
+    for fraction in how.start_fractions:
+        if fraction * hopf.speed > high:  # faster than a run may go
+            continue
+        try:
+            caught = ramp(
+                vehicle,
+                start_speed=fraction * hopf.speed,
+                end_speed=max(how.end_fraction * hopf.speed, low),
+                rate=how.rate,
+                kick=kick,
+            )
+        except RampDiverged as exc:
+            diverged = f"from {fraction:g} of the Hopf speed {exc}"
+            continue
+        if caught.speed is not None and caught.speed < 0.9 * caught.start_speed:
+            break
+    if caught is None:
+        why = (
+            f"every ramp diverged (last: {diverged})"
+            if diverged
+            else (
+                f"no ramp start at or below {high / KMH:g} km/h among "
+                f"{', '.join(map(str, how.start_fractions))} of the Hopf speed"
+            )
+        )
+        return Found(None, kick, None, None, why)
+    return verdict(vehicle, hopf, caught, kick)
+
+
+def verdict(vehicle, hopf, caught, kick):
+    """Found from the ramp `caught` (with its `kick` [m]): the fold from its cycle is the
+    nonlinear critical speed where the stretch passed it with no doubt."""
+    try:
+        stretch = fold_from_ramp(vehicle, hopf, caught)
+    except ContinuationError as exc:
+        return Found(caught, kick, None, None, str(exc))
+    speed = stretch.nonlinear_critical_speed()
+    reason = stretch.reason
+    if speed is None:
+        why = [w for _, w in stretch.doubts] + [reason or "no fold bounds a stable cycle"]
+        reason = "; ".join(why)
+    return Found(caught, kick, stretch, speed, reason)

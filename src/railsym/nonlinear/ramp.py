@@ -22,6 +22,11 @@ from .simulate import leading_coordinate, simulate
 DIED_OUT_M = 1e-4
 
 
+class RampDiverged(InputError):
+    """The ramp's run stopped (flange climb, wheel lift): its hunting grew out of the
+    contact geometry."""
+
+
 @dataclass(frozen=True)
 class RampResult:
     """Where hunting stopped on a deceleration: the speed [m/s] (None: it did not stop
@@ -62,7 +67,7 @@ def ramp(vehicle, *, start_speed, end_speed, rate, initial=None, kick=5e-3, thre
         sample_rate=400.0,
     )
     if run.diverged:
-        raise InputError(
+        raise RampDiverged(
             f"the ramp diverged at t = {run.event.time:.2f} s ({run.event.kind} of "
             f"{run.event.contact}): start on a smaller cycle or at a lower speed"
         )

@@ -15,7 +15,7 @@ of N0 J(0)' e_Z, the load's vertical part.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -92,6 +92,59 @@ class Profiles:
             rolling_radius_mm=values.get("rolling_radius", 0.46) * 1e3,
         )
         return contact_table(self.wheel, self.rail, track)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Contact:
+    """A vehicle's nonlinear contact, as a study's rows rebuild it: the profiles (None:
+    the linear model's cone on a knife-edge rail), the creep law with its friction and
+    surface, and the width [m] the contact table is smoothed over (geometry.smoothed)."""
+
+    profiles: Profiles | None
+    creep: str
+    friction: float | None
+    surface: str | None
+    smoothing: float
+
+    def on(self, vehicle):
+        """The NonlinearVehicle of `vehicle` (railsym.Vehicle) with this contact."""
+        table = None if self.profiles is None else self.profiles.table(vehicle)
+        return NonlinearVehicle(
+            vehicle,
+            table=table,
+            creep=self.creep,
+            friction=self.friction,
+            surface=self.surface,
+            contact_smoothing=self.smoothing,
+        )
+
+    def with_quantity(self, name, value):
+        """This contact with friction, inclination or flange_back at `value`."""
+        if name == "friction":
+            return replace(self, friction=value)
+        field_name = "inclination" if name == "inclination" else "flange_back_mm"
+        return replace(self, profiles=replace(self.profiles, **{field_name: value}))
+
+    def words(self, swept=None):
+        """The contact in words, the `swept` quantity said to be swept."""
+        law = self.creep
+        if swept == "friction":
+            law += ", mu swept"
+        elif self.friction is not None:
+            law += f", mu {self.friction:g}"
+        if self.profiles is None:
+            contact = "the linear model's cone on a knife-edge rail"
+        else:
+            p = self.profiles
+            tilt = "swept" if swept == "inclination" else p.inclination
+            if isinstance(tilt, float):
+                tilt = f"1:{1 / tilt:.4g}" if tilt > 0 else "none"
+            contact = f"{p.wheel} on {p.rail}, gauge {p.gauge}, inclination {tilt}"
+            if swept == "flange_back":
+                contact += ", flange-back swept"
+            elif p.flange_back_mm is not None:
+                contact += f", flange-back {p.flange_back_mm:g} mm"
+        return f"{contact}; {law} creep; contact table smoothed over {self.smoothing * 1e3:g} mm"
 
 
 class NonlinearVehicle:

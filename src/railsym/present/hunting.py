@@ -8,29 +8,23 @@ minutes a whole branch from the Hopf point takes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
+from ..nonlinear.fold import Search
 from ..units import KMH
 
 
 @dataclass(frozen=True, kw_only=True)
 class HuntingOptions:
     """The section's settings: creep law and the frictions (one subsection each), the
-    table's smoothing [m], the short branch's orbits, and the ramp: from the first of
-    `start_fractions` of the Hopf speed where a kick of `kick_fraction` of the flange
-    clearance (or `kick` [m] without one) hunts (icf37 at mu 0.2: not at 0.8, where the
-    kick falls outside the large cycles' basin, but at 0.95), at `rate` [m/s^2] down to
-    `end_fraction` of the Hopf speed."""
+    table's smoothing [m], the short branch's orbits, and how the fold is searched for
+    (railsym.nonlinear.fold.Search)."""
 
     creep: str = "shen-hedrick-elkins"
     frictions: tuple = (0.4, 0.2)
     smoothing: float = 1e-4
     orbits: int = 8
-    start_fractions: tuple = (0.8, 0.95, 1.1)
-    end_fraction: float = 0.2
-    kick_fraction: float = 0.8
-    kick: float = 5e-3
-    rate: float = 5 * KMH
+    search: Search = field(default_factory=Search)
 
 
 def hunting_section(vehicle, table, options, figures):
@@ -56,8 +50,8 @@ def hunting_section(vehicle, table, options, figures):
 def _at_friction(vehicle, table, options, friction, figures):
     """One friction's subsection: its table of results and its figure."""
     from ..linear.stability import critical_speed
-    from ..nonlinear.continuation import ContinuationError, Settings, follow, hopf_point
-    from ..nonlinear.fold import fold_from_ramp
+    from ..nonlinear.continuation import Settings, follow, hopf_point
+    from ..nonlinear.fold import search
     from ..nonlinear.system import NonlinearVehicle, flange_clearance
     from ..nonlinear.verdict import summary as branch_summary
 
@@ -75,15 +69,10 @@ def _at_friction(vehicle, table, options, friction, figures):
     hopf = hopf_point(nonlinear, linear.critical_speed)
     start = follow(nonlinear, hopf, settings=Settings(points=options.orbits))
     summary = branch_summary(start, linear.critical_speed)
+    found = search(nonlinear, hopf, how=options.search)
+    fold, speed, why = found.stretch, found.speed, found.reason
     clearance = flange_clearance(nonlinear)
-    kick = options.kick if clearance is None else options.kick_fraction * clearance
-    caught = _caught(nonlinear, hopf, options, kick)
-    try:
-        fold = fold_from_ramp(nonlinear, hopf, caught)
-        speed, why = fold.nonlinear_critical_speed(), fold.reason
-    except ContinuationError as exc:
-        fold, speed, why = None, None, str(exc)
-    rows = _rows(summary, caught, kick, fold, speed, why)
+    rows = _rows(summary, found.caught, found.kick, fold, speed, why)
     if fold is not None:
         rows += _figure(
             start,
@@ -95,24 +84,6 @@ def _at_friction(vehicle, table, options, friction, figures):
             figures=figures,
         )
     return head + rows + [""]
-
-
-def _caught(nonlinear, hopf, options, kick):
-    """The first ramp that hunts down to below 90 % of its start speed (the last tried
-    where none does)."""
-    from ..nonlinear.ramp import ramp
-
-    for fraction in options.start_fractions:
-        caught = ramp(
-            nonlinear,
-            start_speed=fraction * hopf.speed,
-            end_speed=options.end_fraction * hopf.speed,
-            rate=options.rate,
-            kick=kick,
-        )
-        if caught.speed is not None and caught.speed < 0.9 * caught.start_speed:
-            break
-    return caught
 
 
 def _figure(start, fold, summary, *, speed, clearance, friction, figures):

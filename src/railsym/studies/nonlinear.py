@@ -2,7 +2,9 @@
 linear sweep (railsym.linear.sensitivity.sweep): per value the linear critical speed, the
 Hopf point and its kind, and the nonlinear critical speed from the branch of limit cycles
 (railsym.nonlinear.continuation), one row per value, run one after the other or on the
-study's workers (railsym.studies.study.executor).
+study's workers (railsym.studies.study.executor). And the nonlinear critical speed of
+every parameter set of a study (FoldRows, railsym.studies.study.run): the fold found
+from a ramp's cycle (railsym.nonlinear.fold.search), seconds a row rather than a branch.
 
 The swept quantity is the friction coefficient mu of a saturating creep law, a profile
 option (the rails' inclination, the flange-back distance: the contact table rebuilt at
@@ -14,16 +16,23 @@ start says why in its row.
 
 from __future__ import annotations
 
+import math
 import time
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, field
+from typing import ClassVar
 
+from ..contact.quasilinear import PARAMETERS
 from ..errors import ParameterError
 from ..linear.sensitivity import Sweep
 from ..nonlinear.continuation import ContinuationError, Settings, follow, start_point
-from ..nonlinear.system import NOMINAL, NonlinearVehicle, Profiles
+from ..nonlinear.fold import Search, search
+from ..nonlinear.lyapunov import first_lyapunov
+from ..nonlinear.system import Contact
 from ..nonlinear.verdict import summary
+from ..units import KMH
 from ..vehicle.generated import load_model
 from ..vehicle.vehicle import Vehicle
+from .tables import Column
 
 #: Quantities of the contact rather than of the model, with their units.
 CONTACT_QUANTITIES = {"friction": "1", "inclination": "1", "flange_back": "mm"}
@@ -44,57 +53,51 @@ COLUMNS = (
 )
 
 
+def refuse_table_parameters(contact, names, what):
+    """With profiles the contact table sets the linear model's contact values (all but
+    the rolling radius, at which the table is built): varying one would change nothing."""
+    if contact.profiles is None:
+        return
+    for name in names:
+        if name in PARAMETERS and name != "rolling_radius":
+            raise ParameterError(
+                f"{what} {name}: it comes from the profiles' contact table; vary it on the "
+                "cone (without --wheel and --rail), or sweep a profile option"
+            )
+
+
 @dataclass(frozen=True, kw_only=True)
 class Case:
-    """What a row's nonlinear vehicle and branch are made of (picklable: a worker
+    """What a sweep row's nonlinear vehicle and branch are made of (picklable: a worker
     process rebuilds the vehicle from it)."""
 
     model: str
     params: object  # a ParameterSet of the model
-    profiles: Profiles | None
-    creep: str
-    friction: float | None
-    surface: str | None
-    smoothing: float  # m (railsym.nonlinear.geometry.smoothed)
+    contact: Contact
     settings: Settings
     backend: str = "auto"
 
     def vehicle(self, name=None, value=None):
         """The NonlinearVehicle with `name` (a model parameter or a contact quantity) at
         `value` (model units; inclination a tangent, flange_back mm)."""
-        case = self
+        contact = self.contact
         linear = Vehicle(load_model(self.model, backend=self.backend), self.params)
-        if name == "friction":
-            case = replace(self, friction=value)
-        elif name in ("inclination", "flange_back"):
-            field = "inclination" if name == "inclination" else "flange_back_mm"
-            case = replace(self, profiles=replace(self.profiles, **{field: value}))
+        if name in CONTACT_QUANTITIES:
+            contact = contact.with_quantity(name, value)
         elif name is not None:
             linear = linear.with_values({name: value}, source="nonlinear sweep")
-        table = None if case.profiles is None else case.profiles.table(linear)
-        return NonlinearVehicle(
-            linear,
-            table=table,
-            creep=case.creep,
-            friction=case.friction,
-            surface=case.surface,
-            contact_smoothing=case.smoothing,
-        )
+        return contact.on(linear)
 
 
 def check(case, name, values):
     """Refuse what no row could run, before any branch: a contact quantity the case
     does not have, too many values, and each value's vehicle (its domain, a saturating
     law on a model without wheel loads)."""
-    if name in ("inclination", "flange_back") and case.profiles is None:
+    if name in ("inclination", "flange_back") and case.contact.profiles is None:
         raise ParameterError(f"a sweep of {name} needs the profiles (--wheel and --rail)")
-    if name == "friction" and case.creep == "linear":
+    if name == "friction" and case.contact.creep == "linear":
         raise ParameterError("a sweep of friction needs a saturating creep law (not linear)")
-    if case.profiles is not None and name in NOMINAL and name != "rolling_radius":
-        raise ParameterError(
-            f"{name} comes from the profiles' contact table: sweep it on the cone (without "
-            "--wheel and --rail), or sweep a profile option"
-        )
+    refuse_table_parameters(case.contact, [name], "a sweep of")
     if not 1 <= len(values) <= MAX_VALUES:
         raise ParameterError(f"give 1 to {MAX_VALUES} values, got {len(values)}")
     for value in values:
@@ -158,24 +161,97 @@ def remote_row(case, name, value):
 
 def _note(case, name):
     """The contact and the branch's settings in words, the swept one said to be swept."""
-    law = case.creep
-    if name == "friction":
-        law += ", mu swept"
-    elif case.friction is not None:
-        law += f", mu {case.friction:g}"
-    if case.profiles is None:
-        contact = "the linear model's cone on a knife-edge rail"
-    else:
-        p = case.profiles
-        tilt = "swept" if name == "inclination" else p.inclination
-        if isinstance(tilt, float):
-            tilt = f"1:{1 / tilt:.4g}" if tilt > 0 else "none"
-        contact = f"{p.wheel} on {p.rail}, gauge {p.gauge}, inclination {tilt}"
-        if name == "flange_back":
-            contact += ", flange-back swept"
-        elif p.flange_back_mm is not None:
-            contact += f", flange-back {p.flange_back_mm:g} mm"
     return (
-        f"{contact}; {law} creep; contact table smoothed over {case.smoothing * 1e3:g} mm; "
+        f"{case.contact.words(name)}; "
         f"{case.settings.points} orbits from {case.settings.start_amplitude * 1e3:g} mm"
     )
+
+
+# -- the nonlinear critical speed of every parameter set of a study ---------------------
+
+#: What a row of a nonlinear study records, after its index and the varied parameters.
+FOLD_COLUMNS = (
+    Column("linear_critical_speed_km_h", "float", ".2f"),
+    Column("mode"),
+    Column("frequency_hz", "float", ".4f"),
+    Column("hopf_speed_km_h", "float", ".2f"),
+    Column("hopf_lyapunov"),
+    Column("nonlinear_critical_speed_km_h", "float", ".2f"),
+    Column("ramp_start_km_h", "float", ".1f"),
+    Column("ramp_stop_km_h", "float", ".2f"),
+    Column("fold_orbits", "int"),
+    Column("status"),
+    Column("reason"),
+)
+
+
+@dataclass(frozen=True, kw_only=True)
+class FoldRows:
+    """What a row of a nonlinear study computes (railsym.studies.study.run): with the
+    row's values, the linear critical speed of the nonlinear vehicle's linear model (the
+    table's slopes at amplitude 0) over `speed_range` [m/s], its Hopf point and the kind
+    from the vector field there (railsym.nonlinear.lyapunov, with its order: 3, the first
+    Lyapunov coefficient; 2, the non-smooth term of a saturating creep law). That kind
+    is local: icf37 is 'supercritical (order 2)' at 553 km/h while its stable large
+    cycles reach down to 246 km/h. Then the nonlinear critical speed: the fold of the
+    large stable cycles found from a ramp's cycle (railsym.nonlinear.fold.search).
+    `status` is 'stated', 'no Hopf point' or 'not stated', with the `reason`; a row
+    never states a speed the search did not confirm."""
+
+    contact: Contact
+    speed_range: tuple
+    how: Search = field(default_factory=Search)
+    columns: ClassVar = FOLD_COLUMNS
+
+    def key(self) -> dict:
+        """What fixes the rows beyond the design (in the study's digest)."""
+        return {"nonlinear": self.describe()["nonlinear"]}
+
+    def describe(self) -> dict:
+        """The study record's account of the rows (study.json)."""
+        return {
+            "nonlinear": {
+                "contact": asdict(self.contact),
+                "contact_words": self.contact.words(),
+                "search": asdict(self.how),
+                "method": "fold from a ramp's cycle (railsym.nonlinear.fold.search)",
+            }
+        }
+
+    def __call__(self, vehicle, row) -> dict:
+        other = vehicle.with_values(row, source="study") if row else vehicle
+        out = {c.name: None for c in FOLD_COLUMNS}
+        nonlinear = self.contact.on(other)
+        try:
+            hopf, linear = start_point(nonlinear, self.speed_range)
+        except ContinuationError as exc:
+            return out | {"status": "no Hopf point", "reason": str(exc)}
+        mode = linear.mode
+        out |= {
+            "linear_critical_speed_km_h": linear.critical_speed / KMH,
+            "mode": mode.name,
+            "frequency_hz": hopf.omega / (2 * math.pi),
+            "hopf_speed_km_h": hopf.speed / KMH,
+            "hopf_lyapunov": _kind(first_lyapunov(nonlinear, hopf)),
+        }
+        found = search(nonlinear, hopf, how=self.how)
+        caught = found.caught
+        if caught is not None:
+            out["ramp_start_km_h"] = caught.start_speed / KMH
+            out["ramp_stop_km_h"] = None if caught.speed is None else caught.speed / KMH
+        if found.stretch is not None:
+            out["fold_orbits"] = len(found.stretch.orbits)
+        if found.speed is None:
+            return out | {"status": "not stated", "reason": found.reason}
+        return out | {
+            "nonlinear_critical_speed_km_h": found.speed / KMH,
+            "status": "stated",
+            "reason": found.reason,
+        }
+
+
+def _kind(lyapunov):
+    """'subcritical (order 3)', ...: the kind with the order it was judged at."""
+    if lyapunov.order is None:
+        return lyapunov.kind
+    return f"{lyapunov.kind} (order {lyapunov.order})"

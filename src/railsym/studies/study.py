@@ -1,4 +1,5 @@
-"""Parameter studies: the linear critical speed of many parameter sets.
+"""Parameter studies: the linear critical speed of many parameter sets, or their
+nonlinear critical speed (railsym.studies.nonlinear.FoldRows).
 
 A study is a design (Monte Carlo, grid or one-at-a-time) over named parameters, run in
 chunks; each finished chunk is appended to the result table (CSV or Parquet, see
@@ -20,6 +21,7 @@ import signal
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 
@@ -29,7 +31,7 @@ from ..units import KMH
 from ..vehicle.generated import load_model
 from ..vehicle.parameters import assignment, check_value, select
 from ..vehicle.vehicle import Vehicle
-from .tables import FORMATS, open_table, require_pyarrow
+from .tables import FORMATS, LINEAR_COLUMNS, open_table, require_pyarrow
 
 #: A design larger than this is refused: its size is a typing mistake, not a study.
 MAX_ROWS = 1_000_000
@@ -42,19 +44,21 @@ class Design:
     rows: list  # list of {name: value}
     key: dict = field(default_factory=dict)  # what defines the design, but for its size
 
-    def digest(self, vehicle) -> str:
-        """Identity of the study: model, parameter values, design; not the number of Monte
-        Carlo samples, whose rows are a prefix of any larger sample (so a study extends)."""
-        text = json.dumps(
-            {
-                "model": vehicle.name,
-                "values": {n: v.value for n, v in vehicle.params.values.items()},
-                "kind": self.kind,
-                "names": self.names,
-                "key": self.key,
-            },
-            sort_keys=True,
-        )
+    def digest(self, vehicle, results=None) -> str:
+        """Identity of the study: model, parameter values, design, and `results` (what a
+        row computes beyond the linear critical speed: FoldRows.key); not the number of
+        Monte Carlo samples, whose rows are a prefix of any larger sample (so a study
+        extends). A linear study's digest is the one earlier versions wrote."""
+        identity = {
+            "model": vehicle.name,
+            "values": {n: v.value for n, v in vehicle.params.values.items()},
+            "kind": self.kind,
+            "names": self.names,
+            "key": self.key,
+        }
+        if results is not None:
+            identity["results"] = results
+        text = json.dumps(identity, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -150,19 +154,33 @@ def check_table_format(kind):
         require_pyarrow()
 
 
-def evaluate_row(vehicle, row, speed_range):
-    """One row of a study: the linear critical speed with the row's values."""
-    other = vehicle.with_values(row, source="study") if row else vehicle
-    result = critical_speed(other, speed_range=speed_range, kinds=False)
-    mode = result.mode
-    speed = result.critical_speed
-    return {
-        "linear_critical_speed_km_h": None if speed is None else speed / KMH,
-        "mode": mode.name if mode else "",
-        "kind": mode.hunting_kind if mode else "",
-        "frequency_hz": mode.frequency_hz if mode else None,
-        "status": result.status,
-    }
+@dataclass(frozen=True)
+class LinearRows:
+    """What a row of a study computes by default: the linear critical speed over
+    `speed_range` [m/s] with the row's values (a picklable callable, run in workers)."""
+
+    speed_range: tuple = SPEED_RANGE
+    columns: ClassVar = LINEAR_COLUMNS
+
+    def key(self):
+        """What fixes a row beyond the design (None: nothing, so old studies resume)."""
+        return None
+
+    def describe(self) -> dict:
+        return {}
+
+    def __call__(self, vehicle, row) -> dict:
+        other = vehicle.with_values(row, source="study") if row else vehicle
+        result = critical_speed(other, speed_range=self.speed_range, kinds=False)
+        mode = result.mode
+        speed = result.critical_speed
+        return {
+            "linear_critical_speed_km_h": None if speed is None else speed / KMH,
+            "mode": mode.name if mode else "",
+            "kind": mode.hunting_kind if mode else "",
+            "frequency_hz": mode.frequency_hz if mode else None,
+            "status": result.status,
+        }
 
 
 @contextmanager
@@ -184,14 +202,15 @@ def _locked(folder: Path):
 
 
 def _check_record(meta_path, meta, folder, done):
-    """The study record pins the design: the same study may be resumed or extended; a
-    record whose table has no row yet (a run stopped before its first chunk) may be
-    replaced by another study."""
+    """The study record pins the design and the speed range: the same study may be
+    resumed or extended; a record whose table has no row yet (a run stopped before its
+    first chunk) may be replaced by another study."""
     if not meta_path.exists() or done == 0:
         return
     try:
         old = json.loads(meta_path.read_text(encoding="utf-8"))
         same = old["design_sha256"] == meta["design_sha256"]
+        low, high = (float(v) for v in old["speed_range_km_h"])
     except (ValueError, KeyError, TypeError, UnicodeDecodeError):
         raise ParameterError(
             f"{meta_path} is not a railsym study record: move it away or use another --output"
@@ -199,7 +218,14 @@ def _check_record(meta_path, meta, folder, done):
     if not same:
         raise ParameterError(
             f"{folder} holds a different study ({old.get('kind')} of "
-            f"{old.get('model')}); choose another --output"
+            f"{old.get('model')}"
+            + (", nonlinear" if "nonlinear" in old else "")
+            + "); choose another --output"
+        )
+    if not all(map(math.isclose, (low, high), meta["speed_range_km_h"])):
+        raise ParameterError(
+            f"{folder} holds this study over {low:g}-{high:g} km/h: resume it with "
+            f"--speed-range {low:g} {high:g}, or choose another --output"
         )
 
 
@@ -208,7 +234,7 @@ def run(
     study: Design,
     folder: Path,
     *,
-    speed_range=SPEED_RANGE,
+    evaluate=LinearRows(),
     chunk=50,
     progress=None,
     workers=None,
@@ -216,23 +242,25 @@ def run(
     table="csv",
 ):
     """Run (or resume, or extend) a study into folder/study.csv (or, with table "parquet",
-    the Parquet folder folder/study.parquet); returns (that path, rows run now).
+    the Parquet folder folder/study.parquet); returns (that path, rows run now). Each row
+    is `evaluate(vehicle, row)`: LinearRows, or studies.nonlinear.FoldRows.
 
     Rows run serially, in `workers` local processes, or on a Dask cluster: `scheduler` is
     its address, or "local" for a dask.distributed LocalCluster on this machine."""
     folder = Path(folder)
     meta_path = folder / "study.json"
-    low, high = speed_range
+    low, high = evaluate.speed_range
     meta = {
         "model": vehicle.name,
         "parameter_set": vehicle.parameter_set,
         "kind": study.kind,
         "parameters": study.names,
         "rows": len(study.rows),
-        "design_sha256": study.digest(vehicle),
+        "design_sha256": study.digest(vehicle, evaluate.key()),
         "speed_range_km_h": [low / KMH, high / KMH],
+        **evaluate.describe(),
     }
-    rows = open_table(folder, table, study.names, len(study.rows), meta)
+    rows = open_table(folder, table, study.names, len(study.rows), meta, evaluate.columns)
     pool = executor(workers, scheduler)  # before any file: an unreachable cluster writes none
     folder.mkdir(parents=True, exist_ok=True)
     with _locked(folder):
@@ -243,7 +271,7 @@ def run(
         write_atomically(meta_path, (json.dumps(meta, indent=1) + "\n").encode())
         if progress is not None and start:
             progress(start)
-        work = _Work(vehicle, study, speed_range, chunk, pool)
+        work = _Work(vehicle, study, evaluate, chunk, pool)
         done = work.rows(rows, start, progress)
     return rows.path, done
 
@@ -254,7 +282,7 @@ class _Work:
 
     vehicle: object
     study: Design
-    speed_range: tuple
+    evaluate: object  # LinearRows or FoldRows
     chunk: int
     pool: object
 
@@ -266,11 +294,11 @@ class _Work:
                 indices = range(first, min(first + self.chunk, len(rows_all)))
                 rows = [rows_all[k] for k in indices]
                 if self.pool is None:
-                    results = [evaluate_row(self.vehicle, r, self.speed_range) for r in rows]
+                    results = [self.evaluate(self.vehicle, r) for r in rows]
                 else:
                     n, vehicle = len(rows), self.vehicle
                     work = ([vehicle.name] * n, [vehicle.params] * n, rows)
-                    results = self.pool.map(_remote_row, *work, [self.speed_range] * n)
+                    results = self.pool.map(_remote_row, *work, [self.evaluate] * n)
                 table.append(indices, rows, results)
                 done += len(indices)
                 if progress is not None:
@@ -378,11 +406,11 @@ def executor(workers, scheduler):
     return None
 
 
-def _remote_row(model_name, params, row, speed_range):
+def _remote_row(model_name, params, row, evaluate):
     """A row in a worker process: the vehicle is rebuilt there from its model and set."""
     import warnings
 
     with warnings.catch_warnings():  # the main process has said it (no compiler) once
         warnings.simplefilter("ignore", RuntimeWarning)
         model = load_model(model_name)
-    return evaluate_row(Vehicle(model, params), row, speed_range)
+    return evaluate(Vehicle(model, params), row)

@@ -19,29 +19,54 @@ import io
 import json
 import os
 import re
+from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import ParameterError
 
-#: What a study records per row, after its index and the varied parameters.
-RESULT_COLUMNS = ["linear_critical_speed_km_h", "mode", "kind", "frequency_hz", "status"]
-_FLOATS = {"linear_critical_speed_km_h", "frequency_hz"}
+
+@dataclass(frozen=True)
+class Column:
+    """A result column: its name, its type ('float', 'int' or 'text') and, for a float,
+    the format of its CSV text."""
+
+    name: str
+    type: str = "text"
+    digits: str = ""
+
+    def text(self, value) -> str:
+        if value is None:
+            return ""
+        return format(value, self.digits) if self.type == "float" else str(value)
+
+
+#: What a study of the linear critical speed records per row, after its index and the
+#: varied parameters.
+LINEAR_COLUMNS = (
+    Column("linear_critical_speed_km_h", "float", ".2f"),
+    Column("mode"),
+    Column("kind"),
+    Column("frequency_hz", "float", ".4f"),
+    Column("status"),
+)
 FORMATS = ("csv", "parquet")
 
 
-def open_table(folder: Path, kind: str, names, rows: int, description: dict):
-    """The table of a study over parameters `names` with `rows` rows in all."""
+def open_table(folder: Path, kind: str, names, rows: int, description: dict, columns):
+    """The table of a study over parameters `names` with `rows` rows in all, each row's
+    results in `columns` (Column)."""
     if kind == "csv":
-        return CsvTable(folder / "study.csv", names, rows)
+        return CsvTable(folder / "study.csv", names, rows, columns)
     if kind == "parquet":
-        return ParquetTable(folder / "study.parquet", names, rows, description)
+        return ParquetTable(folder / "study.parquet", names, rows, description, columns)
     raise ParameterError(f"unknown study format '{kind}' (choose from {', '.join(FORMATS)})")
 
 
 class CsvTable:
-    def __init__(self, path: Path, names, rows):
+    def __init__(self, path: Path, names, rows, columns):
         self.path, self.names, self.rows = path, list(names), rows
-        self.header = ["index"] + self.names + RESULT_COLUMNS
+        self.columns = tuple(columns)
+        self.header = ["index"] + self.names + [c.name for c in self.columns]
 
     def completed(self) -> int:
         """Index of the next row to run. A torn last line is dropped and an emptied file
@@ -85,22 +110,12 @@ class CsvTable:
             writer.writerow(
                 [k]
                 + [f"{row[n]:.6g}" if n in row else "" for n in self.names]
-                + [_text(c, result[c]) for c in RESULT_COLUMNS]
+                + [c.text(result[c.name]) for c in self.columns]
             )
         with open(self.path, "a", newline="") as f:
             f.write(buffer.getvalue())
             f.flush()
             os.fsync(f.fileno())
-
-
-def _text(column, value) -> str:
-    if value is None:
-        return ""
-    if column == "linear_critical_speed_km_h":
-        return f"{value:.2f}"
-    if column == "frequency_hz":
-        return f"{value:.4f}"
-    return value
 
 
 def _not_more_than(path, done, rows):
@@ -125,15 +140,15 @@ _PART = re.compile(r"part-(\d{8})\.parquet")
 
 
 class ParquetTable:
-    def __init__(self, path: Path, names, rows, description: dict):
+    def __init__(self, path: Path, names, rows, description: dict, columns):
         self.pa, self.pq = require_pyarrow()
         self.path, self.names, self.rows = path, list(names), rows
+        self.columns = tuple(columns)
         pa = self.pa
+        types = {"float": pa.float64(), "int": pa.int64(), "text": pa.string()}
         fields = [pa.field("index", pa.int64())]
         fields += [pa.field(n, pa.float64()) for n in self.names]
-        fields += [
-            pa.field(c, pa.float64() if c in _FLOATS else pa.string()) for c in RESULT_COLUMNS
-        ]
+        fields += [pa.field(c.name, types[c.type]) for c in self.columns]
         self.schema = pa.schema(fields, metadata={"railsym_study": json.dumps(description)})
 
     def completed(self) -> int:
@@ -183,8 +198,8 @@ class ParquetTable:
         columns = {"index": list(indices)}
         for n in self.names:
             columns[n] = [row.get(n) for row in parameter_rows]
-        for c in RESULT_COLUMNS:
-            columns[c] = [result[c] for result in results]
+        for c in self.columns:
+            columns[c.name] = [result[c.name] for result in results]
         table = self.pa.Table.from_pydict(columns, schema=self.schema)
         name = f"part-{indices[0]:08d}.parquet"
         hidden = self.path / f".{name}"
