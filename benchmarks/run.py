@@ -358,6 +358,44 @@ def _bifurcation():
     )
     _fold_rows("restrained wheelset", wheelset, ramp_from=250, kick=3e-3, slow=(200, 150))
     _fold_rows("icf37", coach, ramp_from=450, kick=5e-3, slow=(450, 230))
+    _nonlinear_study_row()
+
+
+def _nonlinear_study_row():
+    """A nonlinear study's rows (the fold from a ramp's cycle per set: railsym study
+    --nonlinear) against the same sets by whole branches from the Hopf point (railsym
+    sweep --nonlinear), one process each: the restrained wheelset on S1002/60E1, five yaw
+    stiffnesses 4-10 MN m/rad. CPU time."""
+    from railsym.nonlinear.continuation import Settings
+    from railsym.nonlinear.system import Contact, Profiles
+    from railsym.studies import study
+    from railsym.studies.nonlinear import Case, FoldRows, nonlinear_sweep
+
+    wheelset = railsym.load("wheelset_restrained")
+    contact = Contact(profiles=Profiles("S1002", "60E1", "standard"), creep="linear",
+                      friction=None, surface=None, smoothing=1e-4)  # fmt: skip
+    speeds = (5 * KMH, 700 * KMH)
+    name = "restraint_yaw_stiffness"
+    plan = study.design(wheelset, "grid", {name: ("value", 4e6, 1e7)}, levels=5)
+    with tempfile.TemporaryDirectory() as tmp:
+        start = time.process_time()
+        path, _ = study.run(wheelset, plan, Path(tmp), evaluate=FoldRows(contact=contact,
+                            speed_range=speeds))  # fmt: skip
+        ours = time.process_time() - start
+        stated = path.read_text().count(",stated,")
+    branch = Settings(points=110, speed_range=speeds, start_amplitude=2e-5)
+    case = Case(model=wheelset.name, params=wheelset.params, contact=contact, settings=branch)
+    start = time.process_time()
+    swept = nonlinear_sweep(case, name, [r[name] for r in plan.rows])
+    baseline = time.process_time() - start
+    found = sum(r["nonlinear_critical_speed_km_h"] is not None for r in swept.rows)
+    row(
+        f"nonlinear study, restrained wheelset, 5 yaw stiffnesses: {stated} folds stated "
+        f"(baseline: the same sets by branches of 110 orbits, sweep --nonlinear: {found}); CPU",
+        ours,
+        baseline,
+        "",
+    )
 
 
 def _fold_rows(name, vehicle, *, ramp_from, kick, slow):
