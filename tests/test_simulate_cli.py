@@ -205,10 +205,13 @@ def _report(capsys, out, *speeds):
 def test_a_report_simulates_what_its_section_says(tmp_path, capsys):
     """Each row is railsym simulate's default run at that speed (its amplitudes equal a
     direct run's), beside the linear model's verdict there, with one figure per speed;
-    the section names the kick, duration, contact and creep law it ran."""
+    the section names the kick, duration, contact and creep law it ran, and each row
+    gives the EN 14363 verdict of that run (railsym.nonlinear.assessment.assess)."""
     import railsym
     from railsym.cli import simulate as defaults
+    from railsym.errors import InputError
     from railsym.nonlinear import NonlinearVehicle, lateral_amplitudes, simulate
+    from railsym.nonlinear.assessment import assess
     from railsym.units import KMH
 
     out = tmp_path / "report"
@@ -218,7 +221,7 @@ def test_a_report_simulates_what_its_section_says(tmp_path, capsys):
     section = section.split("\n## ")[0]
     for said in (f"displaced {defaults.KICK_M * 1e3:g} mm", f"{defaults.DURATION_S:g} s at",
                  "cone (conicity", "knife-edge rail", f"μ = {defaults.FRICTION:g}",
-                 "Shen–Hedrick–Elkins"):  # fmt: skip
+                 "Shen–Hedrick–Elkins", "EN 14363 stability"):  # fmt: skip
         assert said in section, said
     vehicle = railsym.load("wheelset_free")
     nonlinear = NonlinearVehicle(vehicle, creep=defaults.CREEP_LAW, friction=defaults.FRICTION)
@@ -229,8 +232,17 @@ def test_a_report_simulates_what_its_section_says(tmp_path, capsys):
         assert cells[1] == f"{growth:.3g} ({'unstable' if growth > 0 else 'stable'})"
         direct = simulate(nonlinear, speed=kmh * KMH, duration=defaults.DURATION_S,
                           kick=defaults.KICK_M)  # fmt: skip
-        assert cells[2:-1] == [f"{a:.3g}" for a in lateral_amplitudes(direct).values()]
-        assert (cells[-1] == "full run") == (direct.event is None)
+        assert cells[2:-2] == [f"{a:.3g}" for a in lateral_amplitudes(direct).values()]
+        assert (cells[-2] == "full run") == (direct.event is None)
+        try:
+            judged = assess(direct)
+        except InputError as exc:  # 20 km/h: 44 m of track, less than one window
+            assert kmh == 20 and cells[-1] == f"not assessed: {exc}"
+            continue
+        worst = judged.worst()
+        assert cells[-1].startswith("passes" if judged.passes else "**fails**")
+        unit = worst.unit.replace("^2", "²")
+        assert f"rms {worst.rms_max:.3g} {unit}, {worst.ratio:.0%} of its limit" in cells[-1]
         assert (out / f"simulation_{kmh}_km_h.png").exists()
         assert f"](simulation_{kmh}_km_h.png)" in section
 

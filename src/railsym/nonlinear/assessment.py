@@ -262,6 +262,10 @@ class Assessment:
     def passes(self) -> bool:
         return all(c.passes for c in (*self.wheelsets, *self.bogie_frames))
 
+    def worst(self) -> Criterion:
+        """The criterion nearest its limit, or furthest past it (the largest ratio)."""
+        return max((*self.wheelsets, *self.bogie_frames), key=lambda c: c.ratio)
+
     def as_dict(self):
         return {
             "assessed": True,

@@ -181,6 +181,7 @@ def _simulation_section(vehicle, runs, figures):
     if runs is None or not runs.speeds:
         return []
     from ..contact.creep_laws import KalkerLinear
+    from ..nonlinear.assessment import STEP_M, WINDOW_M
     from ..nonlinear.compiled import available
     from ..nonlinear.results import AMPLITUDE_WINDOW_S, axles
     from ..nonlinear.simulate import RTOL, leading_coordinate
@@ -219,12 +220,18 @@ def _simulation_section(vehicle, runs, figures):
         f"{tolerance};",
         "- amplitude: half the peak-to-peak lateral displacement of each wheelset on the track "
         f"over the run's last {AMPLITUDE_WINDOW_S:g} s (a kick that dies out leaves about 0, "
-        "a limit cycle its own amplitude).",
+        "a limit cycle its own amplitude);",
+        "- EN 14363 stability (railsym.nonlinear.assessment, as `railsym simulate` prints it): "
+        f"the sliding rms over {WINDOW_M:g} m windows every {STEP_M:g} m of each wheelset's "
+        "ΣY and each bogie frame's lateral acceleration, band-passed f0 ± 2 Hz about the "
+        "dominant frequency of the run's ΣY, against half of Prud'homme's limit and "
+        "(12 − m+/5)/2 m/s²; the criterion nearest its limit is named (the standard's "
+        "clause numbers and its factor ½ are not verified: see the module).",
         "",
         "| speed [km/h] | linear model: largest Re λ [1/s] | "
         + " | ".join(f"{n} [mm]" for n in names)
-        + " | run |",
-        "|---|---|" + "---|" * (len(names) + 1),
+        + " | run | EN 14363 stability |",
+        "|---|---|" + "---|" * (len(names) + 2),
     ]
     rows = [_kick_row(vehicle, nonlinear, speed, runs, figures) for speed in runs.speeds]
     return lines + [row for row, _ in rows] + [""] + [caption for _, caption in rows]
@@ -245,10 +252,30 @@ def _kick_row(vehicle, nonlinear, speed, runs, figures):
             f"{event.kind}{f' of {event.contact}' if event.contact else ''} at {event.time:.2f} s"
         )
     amplitudes = " | ".join(f"{a:.3g}" for a in lateral_amplitudes(run).values())
-    row = f"| {speed / KMH:g} | {verdict} | {amplitudes} | {status} |"
+    columns = histories(run)
+    row = f"| {speed / KMH:g} | {verdict} | {amplitudes} | {status} | {_stability(run, columns)} |"
     name = f"simulation_{speed / KMH:g}_km_h.png"
-    figures[name] = simulation.displacement_figure(run, histories(run))
+    figures[name] = simulation.displacement_figure(run, columns)
     return row, f"![wheelsets' lateral displacement and yaw at {speed / KMH:g} km/h]({name})\n"
+
+
+def _stability(run, columns):
+    """The run's EN 14363 verdict in a table cell: passes or fails, and the criterion
+    nearest its limit; where the run cannot be assessed, why."""
+    from ..errors import RailsymError
+    from ..nonlinear.assessment import assess
+
+    try:
+        found = assess(run, columns=columns)
+    except RailsymError as exc:
+        return f"not assessed: {exc}"
+    c = found.worst()
+    what = "ΣY" if c.quantity == "sum_Y" else "lateral acceleration"
+    unit = c.unit.replace("^2", "²")
+    return (
+        f"{'passes' if found.passes else '**fails**'}: {c.name.replace('_', ' ')} {what} rms "
+        f"{c.rms_max:.3g} {unit}, {c.ratio:.0%} of its limit {c.limit:.3g} {unit}"
+    )
 
 
 def _preload_convention(meta, params):
