@@ -81,9 +81,11 @@ def solve(A, *, vectors=False, speed=None) -> Solved:
 def _conditioning(balanced, right):
     """Reciprocal condition number s_i of each eigenvalue from the right eigenvectors
     (unit columns): the rows of X^-1 are the left eigenvectors scaled to y_i^H x_i = 1.
-    A numerically singular X (a defective eigenvalue) falls back to LAPACK's left vectors."""
+    A numerically singular X (a defective eigenvalue) falls back to LAPACK's left vectors
+    (its inverse may overflow on the way: that is the test, not a warning for the user)."""
     try:
-        rows = np.linalg.norm(np.linalg.inv(right), axis=1)
+        with np.errstate(over="ignore", invalid="ignore"):
+            rows = np.linalg.norm(np.linalg.inv(right), axis=1)
         if np.all(np.isfinite(rows)):
             return np.maximum(1.0 / np.maximum(rows, 1e-300), 1e-300)
     except np.linalg.LinAlgError:
