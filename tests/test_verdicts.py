@@ -286,3 +286,33 @@ def test_aperiodic_modes_are_ranked_by_their_decay_rate(capsys):
     rows = out.split("what moves each mode most")[1].splitlines()[1:]
     assert any("(decay-rate elasticity): creep_lateral +1.1" in r for r in rows)
     assert any("(damping ratio)" in r for r in rows)
+
+
+def test_a_window_narrower_than_the_grid_is_sampled_by_the_parabola():
+    """An unstable window of 6.3 km/h centred between two samples of a 20 km/h grid, on
+    an otherwise stable growth rate: every grid sample is negative, so no sign change
+    shows it; the parabola through three neighbours turns above zero between them, the
+    safeguard samples there and both crossings are found (Brent's method on the
+    function). A window the parabola does not reach (a narrow spike) stays missed, as
+    the scan's docstring says."""
+    from railsym.linear.stability import _roots, _safeguard
+
+    def growth(v):
+        return 0.1 - ((v - 110.0) / 10.0) ** 2
+
+    speeds = np.arange(0.0, 201.0, 20.0)
+    values = growth(speeds)
+    assert (values < 0).all() and not _roots(growth, speeds, values)
+    dense, sampled = _safeguard(growth, speeds, values)
+    assert 110.0 in dense and sampled[list(dense).index(110.0)] > 0
+    (up, rising), (down, falling) = _roots(growth, dense, sampled)
+    edge = 10.0 * np.sqrt(0.1)
+    assert rising and not falling
+    assert (up, down) == pytest.approx((110.0 - edge, 110.0 + edge), abs=1e-6)
+
+    def spike(v):
+        return -1.0 + 2.0 * np.exp(-(((v - 110.0) / 1.0) ** 2))
+
+    values = spike(speeds)
+    dense, sampled = _safeguard(spike, speeds, values)
+    assert not _roots(spike, dense, sampled)  # the documented limit: a smaller step sees it
