@@ -356,8 +356,8 @@ def _bifurcation():
     _branch_rows(
         "icf37", coach, points=40, amplitude=5e-5, ramp_from=450, excite=(300, 560, 10, 5e-3)
     )
-    _fold_rows("restrained wheelset", wheelset, ramp_from=250, kick=3e-3, slow=(200, 150))
-    _fold_rows("icf37", coach, ramp_from=450, kick=5e-3, slow=(450, 230))
+    _fold_rows("restrained wheelset", wheelset, ramp_from=250, kick=3e-3, slow=(200, 150, 0.25))
+    _fold_rows("icf37", coach, ramp_from=450, kick=5e-3, slow=(350, 240, 0.0625))
     _nonlinear_study_row()
 
 
@@ -401,9 +401,12 @@ def _nonlinear_study_row():
 def _fold_rows(name, vehicle, *, ramp_from, kick, slow):
     """The nonlinear critical speed to 1 km/h: the fold from a ramp's cycle (a 5 km/h/s
     ramp, then continuation down to the fold; railsym.nonlinear.fold), against the ramp
-    method alone slow enough for the same accuracy (0.25 km/h per s over `slow` km/h,
-    where it lags the fold by under 1 km/h). CPU time (time.process_time) for both: the
-    development machine is shared, and its wall clock says more of the others' runs."""
+    method alone slow enough for the same accuracy (`slow`: from, to [km/h] and rate [km/h
+    per s] where it lags the fold by under 1 km/h: 0.6 km/h for the restrained wheelset at
+    0.25 km/h per s; icf37 lags 1.9 km/h at 0.25, 1.3 at 0.125 and 0.8 at 0.0625, which
+    the row runs from 350 km/h, where a 5 mm kick hunts). CPU time (time.process_time) for
+    both: the development machine is shared, and its wall clock says more of the others'
+    runs."""
     from railsym.linear.stability import critical_speed
     from railsym.nonlinear.continuation import hopf_point
     from railsym.nonlinear.fold import fold_from_ramp
@@ -419,14 +422,14 @@ def _fold_rows(name, vehicle, *, ramp_from, kick, slow):
     ours = time.process_time() - start
     start = time.process_time()
     slow_ramp = ramp(
-        vehicle, start_speed=slow[0] * KMH, end_speed=slow[1] * KMH, rate=0.25 * KMH, kick=kick
+        vehicle, start_speed=slow[0] * KMH, end_speed=slow[1] * KMH, rate=slow[2] * KMH, kick=kick
     )
     baseline = time.process_time() - start
     said = "n/a" if slow_ramp.speed is None else f"{slow_ramp.speed / KMH:.1f} km/h"
     row(
         f"{name} nonlinear critical speed, fold from a 5 km/h/s ramp's cycle: "
         f"{'none' if fold is None else f'{fold / KMH:.1f} km/h'} (baseline: the ramp alone at "
-        f"0.25 km/h per s from {slow[0]} km/h: hunting stops at {said}); CPU time",
+        f"{slow[2]:g} km/h per s from {slow[0]} km/h: hunting stops at {said}); CPU time",
         ours,
         baseline,
         "<= 15 s",
