@@ -85,16 +85,18 @@ def test_a_run_on_the_grid_of_an_adaptive_run_ends_where_it_ended():
 
 def test_on_a_smoothed_table_the_grid_monodromy_is_the_more_accurate():
     """Where the table is smoothed the runs share a grid (GRID_RTOL 1e-10). On a cycle
-    over the smoothed contact jump (0.13 mm on the restrained wheelset, smoothed 0.1 mm)
-    its monodromy's trivial multiplier lies within 1.4e-5 of 1, against 1.2e-4 from runs
-    choosing their own steps at 1e-12 (measured; against the variational matrix at
-    1e-10, which took 8 s, their errors are 1.1e-5 and 1.1e-4 of the largest entry). A
-    table as computed gets no grid."""
+    over the smoothed contact jump (0.134 mm on the restrained wheelset, smoothed 0.1 mm)
+    its monodromy's trivial multiplier lies within 7.6e-6 of 1, against 1.5e-4 from runs
+    choosing their own steps at 1e-12 (measured; on the branch's orbits at 0.133-0.137
+    mm the two are 3-8e-6 and 0.5-1.5e-4; at 0.11-0.13 mm, where the jump begins, both
+    are 3e-6 to 2e-5; against the variational matrix at 1e-10, which took 8 s, their
+    errors were 1.1e-5 and 1.1e-4 of the largest entry). A table as computed gets no
+    grid."""
     raw = wheelset(True)
     smoothed = NonlinearVehicle(raw.linear, table=raw.table, contact_smoothing=1e-4)
     hopf = hopf_point(smoothed, linear_critical_speed(smoothed))
-    orbit = follow(smoothed, hopf, settings=Settings(points=6, start_amplitude=2e-5)).orbits[-1]
-    assert orbit.amplitude > 1.2e-4  # on the smoothed jump (0.11-0.14 mm)
+    orbit = follow(smoothed, hopf, settings=Settings(points=8, start_amplitude=2e-5)).orbits[-1]
+    assert orbit.amplitude > 1.3e-4  # on the smoothed jump (0.11-0.14 mm)
     flow = Flow.of(smoothed)
     args = (orbit.x0, orbit.period, orbit.speed)
     on_grid = abs(floquet(flow.monodromy(*args))[1] - 1)
@@ -601,6 +603,48 @@ def test_the_default_smoothing_moves_the_hopf_point_less_than_a_thousandth():
     )
 
 
+def test_smoothing_keeps_rest_an_equilibrium():
+    """The kernel's average of a curved channel would move the axle height and rolling
+    radius at Y = 0 (R by 3.5e-8 m on icf37): shifted back, the field vanishes at rest on
+    the smoothed table as on the raw one."""
+    smooth = _coach(1e-4)
+    rest = np.zeros(2 * smooth.n)
+    assert np.abs(smooth.derivative(rest, 300 * KMH)).max() < 1e-12
+
+
+@pytest.mark.parametrize("smoothing", [0.0, 1e-4])
+def test_with_polachs_law_the_hopf_point_is_kalkers_reduced_by_its_initial_slope(smoothing):
+    """Polach's forces rise from zero creepage at (kA + kS)/2 of Kalker's (0.7 on dry
+    rail; Wear 258 (2005) 992-1000): icf37's Hopf point moves from the linear critical
+    speed 553.7 km/h to 655.9 km/h, outside the 5 % bracket around it, and is found by
+    the scan over the speed range. Expected: the linear model with its four creep
+    coefficients times 0.7, to 0.1 % (it differs in the lateral force of spin, which
+    Polach's law keeps at Kalker's f23); the same on the smoothed table (a smoothing that
+    left a static creepage of 8e-8 gave 615 km/h: Polach's coefficient follows the
+    creepage's direction, f11 or f22)."""
+    from railsym.nonlinear.continuation import start_point
+
+    setup = track_setup(
+        "indian-broad", flange_back_mm=1600, inclination="1:40", rolling_radius_mm=457.5
+    )
+    nonlinear = NonlinearVehicle(
+        vehicle("icf37"),
+        table=contact_table("S1002", "60E1", setup),
+        creep="polach",
+        surface="dry",
+        contact_smoothing=smoothing,
+    )
+    slope = nonlinear.law.slope_at_zero
+    assert slope == pytest.approx(0.7)
+    hopf, linear = start_point(nonlinear, (5 * KMH, 700 * KMH))
+    assert hopf.speed > 1.05 * linear.critical_speed
+    model = nonlinear.linear
+    creep = [n for n in model.model.parameter_names if n.startswith("creep_")]
+    reduced = model.with_values({n: model[n] * slope for n in creep}, source="test")
+    expected = critical_speed(reduced, speed_range=(5 * KMH, 800 * KMH)).critical_speed
+    assert hopf.speed == pytest.approx(expected, rel=1e-3)
+
+
 def test_the_fold_converges_as_the_smoothing_width_shrinks():
     """Two widths against the table as computed (the restrained wheelset on S1002/60E1,
     whose branch passes the jump unsmoothed): the fold moves towards the unsmoothed one as
@@ -796,3 +840,27 @@ def test_critical_speed_method_fold_gives_the_branchs_fold(capsys):
         full.nonlinear_critical_speed() / KMH, rel=1e-3
     )
     assert found["lyapunov"]["kind"] == "subcritical"
+
+
+def test_critical_speed_nonlinear_says_why_polachs_hopf_point_is_not_the_linear_one(capsys):
+    """manchester1 on its cone with Polach's dry set: the Hopf point (280.2 km/h) is the
+    linear model's with the creep coefficients times (kA + kS)/2 = 0.7 (279.9 km/h), not
+    its Kalker critical speed (322.1 km/h); the JSON gives the slope and the text says
+    why the two differ."""
+    import json
+
+    from railsym.cli.bifurcation import slope_text
+
+    code, out, _ = run(capsys, "critical-speed", "--model", "manchester1", "--nonlinear",
+                       "--creep-law", "polach", "--speed-range", "5", "700", "--points", "3",
+                       "--json")  # fmt: skip
+    found = json.loads(out)
+    assert code == 0 and found["creep_slope_at_zero"] == pytest.approx(0.7)
+    model = vehicle("manchester1")
+    creep = [n for n in model.model.parameter_names if n.startswith("creep_")]
+    reduced = model.with_values({n: model[n] * 0.7 for n in creep}, source="test")
+    expected = critical_speed(reduced, speed_range=(5 * KMH, 700 * KMH)).critical_speed / KMH
+    assert found["hopf_speed_km_h"] == pytest.approx(expected, rel=2e-3)
+    assert found["linear_critical_speed_km_h"] > 1.1 * found["hopf_speed_km_h"]
+    (line,) = slope_text(found)
+    assert "0.7 of Kalker's" in line and "-13.0% from the linear critical speed" in line

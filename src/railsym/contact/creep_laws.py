@@ -180,6 +180,12 @@ class CreepLaw:
     name = ""
     label = ""
 
+    @property
+    def slope_at_zero(self) -> float:
+        """The slope of the longitudinal and lateral creep forces at zero creepage over
+        Kalker's (the linear model's): 1, but for Polach's reduction."""
+        return 1.0
+
     def __call__(self, creepage, normal_force, patch, *, speed, jacobian=True):
         xi, load, speed = _checked_inputs(creepage, normal_force, speed, patch)
         if not jacobian:
@@ -355,6 +361,12 @@ class Polach(CreepLaw):
     name, label = "polach", "Polach"
 
     friction: float
+
+    @property
+    def slope_at_zero(self) -> float:
+        """(kA + kS)/2 (class docstring); the spin moment is reduced alike, the lateral
+        force of spin is Kalker's f23 at zero creepage."""
+        return 0.5 * (self.adhesion_reduction + self.slip_reduction)
     adhesion_reduction: float = 1.0
     slip_reduction: float = 1.0
     friction_ratio: float = 1.0

@@ -64,7 +64,7 @@ contact half-distance.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
@@ -167,13 +167,34 @@ def smoothed(wheels: WheelGeometry, width_m: float) -> WheelGeometry:
     def convolve(a):
         return np.apply_along_axis(np.convolve, 0, a, kernel, mode="valid")
 
-    return WheelGeometry(
+    out = WheelGeometry(
         start=wheels.start,
         step=wheels.step * every / SMOOTHING_SAMPLES,
         values=np.moveaxis(convolve(value)[::every], 0, 1),
         slopes=np.moveaxis(convolve(first)[::every], 0, 1),
         source=f"{wheels.source}, smoothed over {width_m * 1e3:g} mm (raised cosine)",
     )
+    return _at_rest_as(out, wheels)
+
+
+#: Channels whose value at Y = 0 fixes the steady state: the axle height (the wheel
+#: loads) and the rolling radius (the creepage: V - Omega R with Omega = V / r0).
+REST_CHANNELS = (CHANNELS.index("H"), CHANNELS.index("R"))
+
+
+def _at_rest_as(smooth, wheels):
+    """`smooth` with H and R at Y = 0 shifted back to their values in `wheels`, so that
+    rest stays an exact equilibrium: the kernel's average of a curved channel moves them
+    (icf37 on S1002/60E1 at 0.1 mm: R by 3.5e-8 m, a static longitudinal creepage of
+    8e-8 that Polach's law, whose creep coefficient follows the creepage's direction,
+    turns from Kalker's f22 into f11 for the lateral creepage). A constant shift keeps
+    every slope, and so every relation between the channels."""
+    rest = np.zeros(wheels.values.shape[0])
+    before, after = wheels.evaluate(rest)[0], smooth.evaluate(rest)[0]
+    values = smooth.values.copy()
+    for k in REST_CHANNELS:
+        values[:, :, k] += (before[:, k] - after[:, k])[:, None]
+    return replace(smooth, values=values)
 
 
 def _refinement(step_m, width_m):
