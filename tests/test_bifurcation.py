@@ -612,37 +612,49 @@ def test_smoothing_keeps_rest_an_equilibrium():
     assert np.abs(smooth.derivative(rest, 300 * KMH)).max() < 1e-12
 
 
-@pytest.mark.parametrize("smoothing", [0.0, 1e-4])
-def test_with_polachs_law_the_hopf_point_is_kalkers_reduced_by_its_initial_slope(smoothing):
-    """Polach's forces rise from zero creepage at (kA + kS)/2 of Kalker's (0.7 on dry
-    rail; Wear 258 (2005) 992-1000): icf37's Hopf point moves from the linear critical
-    speed 553.7 km/h to 655.9 km/h, outside the 5 % bracket around it, and is found by
-    the scan over the speed range. Expected: the linear model with its four creep
-    coefficients times 0.7, to 0.1 % (it differs in the lateral force of spin, which
-    Polach's law keeps at Kalker's f23); the same on the smoothed table (a smoothing that
-    left a static creepage of 8e-8 gave 615 km/h: Polach's coefficient follows the
-    creepage's direction, f11 or f22)."""
-    from railsym.nonlinear.continuation import start_point
+def test_polachs_law_has_no_slope_at_zero_creepage():
+    """Polach's coefficient follows the creepage's direction: the lateral force's slope
+    is (kA + kS)/2 f22 at zero creepage, and (kA + kS)/2 f11 beside a longitudinal
+    creepage of 1e-9 or 1e-6 (no derivative at zero). Shen-Hedrick-Elkins has f22 at
+    both. (The dry set: kA 1, kS 0.4.)"""
+    from railsym.contact.creep_laws import ContactPatch, creep_law
 
-    setup = track_setup(
-        "indian-broad", flange_back_mm=1600, inclination="1:40", rolling_radius_mm=457.5
+    patch = ContactPatch(
+        creep_longitudinal=np.array([9e6]),
+        creep_lateral=np.array([8e6]),
+        creep_lateral_spin=np.array([1e4]),
+        creep_spin=np.array([30.0]),
+        semi_axis_rolling=np.array([6e-3]),
+        semi_axis_lateral=np.array([4e-3]),
     )
-    nonlinear = NonlinearVehicle(
-        vehicle("icf37"),
-        table=contact_table("S1002", "60E1", setup),
-        creep="polach",
-        surface="dry",
-        contact_smoothing=smoothing,
-    )
-    slope = nonlinear.law.slope_at_zero
-    assert slope == pytest.approx(0.7)
-    hopf, linear = start_point(nonlinear, (5 * KMH, 700 * KMH))
-    assert hopf.speed > 1.05 * linear.critical_speed
-    model = nonlinear.linear
-    creep = [n for n in model.model.parameter_names if n.startswith("creep_")]
-    reduced = model.with_values({n: model[n] * slope for n in creep}, source="test")
-    expected = critical_speed(reduced, speed_range=(5 * KMH, 800 * KMH)).critical_speed
-    assert hopf.speed == pytest.approx(expected, rel=1e-3)
+    load, speed = np.array([5e4]), 30.0
+
+    def lateral_slope(law, longitudinal):
+        found = law(np.array([[longitudinal], [0.0], [0.0]]), load, patch, speed=speed)
+        return -found.jacobian[1, 1, 0]
+
+    polach = creep_law("polach", surface="dry")
+    assert not polach.differentiable_at_zero
+    assert lateral_slope(polach, 0.0) == pytest.approx(0.7 * 8e6, rel=1e-9)
+    for beside in (1e-9, 1e-6):
+        assert lateral_slope(polach, beside) == pytest.approx(0.7 * 9e6, rel=1e-3)
+    smooth = creep_law("shen-hedrick-elkins", friction=0.4)
+    assert smooth.differentiable_at_zero
+    assert lateral_slope(smooth, 0.0) == pytest.approx(lateral_slope(smooth, 1e-9), rel=1e-6)
+
+
+def test_a_branch_with_polachs_law_is_refused_saying_why(tmp_path, capsys):
+    """No Hopf point to start from: one line, exit 2, nothing written (it used to start
+    from the crossing of the slopes along the axes, 280.2 km/h on manchester1, where no
+    small cycle is: they stand at 293.5 km/h)."""
+    out = tmp_path / "bif"
+    polach = ["--model", "manchester1", "--creep-law", "polach", "--speed-range", "5", "700"]
+    for argv in (["bifurcation", *polach, "--output", str(out)],
+                 ["critical-speed", "--nonlinear", *polach]):  # fmt: skip
+        code, _, err = run(capsys, *argv)
+        assert code == 2 and "not differentiable at zero creepage" in err, err
+        assert len(err.strip().splitlines()) == 1
+    assert not out.exists()
 
 
 def test_the_fold_converges_as_the_smoothing_width_shrinks():
@@ -840,27 +852,3 @@ def test_critical_speed_method_fold_gives_the_branchs_fold(capsys):
         full.nonlinear_critical_speed() / KMH, rel=1e-3
     )
     assert found["lyapunov"]["kind"] == "subcritical"
-
-
-def test_critical_speed_nonlinear_says_why_polachs_hopf_point_is_not_the_linear_one(capsys):
-    """manchester1 on its cone with Polach's dry set: the Hopf point (280.2 km/h) is the
-    linear model's with the creep coefficients times (kA + kS)/2 = 0.7 (279.9 km/h), not
-    its Kalker critical speed (322.1 km/h); the JSON gives the slope and the text says
-    why the two differ."""
-    import json
-
-    from railsym.cli.bifurcation import slope_text
-
-    code, out, _ = run(capsys, "critical-speed", "--model", "manchester1", "--nonlinear",
-                       "--creep-law", "polach", "--speed-range", "5", "700", "--points", "3",
-                       "--json")  # fmt: skip
-    found = json.loads(out)
-    assert code == 0 and found["creep_slope_at_zero"] == pytest.approx(0.7)
-    model = vehicle("manchester1")
-    creep = [n for n in model.model.parameter_names if n.startswith("creep_")]
-    reduced = model.with_values({n: model[n] * 0.7 for n in creep}, source="test")
-    expected = critical_speed(reduced, speed_range=(5 * KMH, 700 * KMH)).critical_speed / KMH
-    assert found["hopf_speed_km_h"] == pytest.approx(expected, rel=2e-3)
-    assert found["linear_critical_speed_km_h"] > 1.1 * found["hopf_speed_km_h"]
-    (line,) = slope_text(found)
-    assert "0.7 of Kalker's" in line and "-13.0% from the linear critical speed" in line

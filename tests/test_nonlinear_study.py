@@ -161,6 +161,7 @@ def test_the_parquet_table_types_the_nonlinear_columns(tmp_path):
         (["--nonlinear", "--wheel", "S1002", "--rail", "60E1", "--gauge", "standard",
           "--creep-law", "linear", "--ramp-rate", "0", "--vary", "restraint_yaw_stiffness=20%"],
          "ramp rate"),
+
     ],
 )  # fmt: skip
 def test_bad_input_is_one_line_and_writes_nothing(tmp_path, capsys, argv, words):
@@ -179,3 +180,14 @@ def test_a_linear_study_resumed_over_another_speed_range_is_refused(tmp_path):
     wider = study.LinearRows((5 * KMH, 600 * KMH))
     with pytest.raises(ParameterError, match="resume it with --speed-range 5 400"):
         study.run(wheelset, plan, tmp_path, evaluate=wider)
+
+
+def test_polachs_law_is_refused_before_any_row(tmp_path, capsys):
+    """Its steady state has no Hopf point (not differentiable at zero creepage): the
+    study says so in one line before any row, instead of one failed row per set."""
+    out = tmp_path / "out"
+    code, _, err = run(capsys, "study", "--model", "icf37", "--nonlinear", "--wheel", "S1002",
+                       "--rail", "60E1", "--gauge", "indian-broad", "--creep-law", "polach",
+                       "--vary", "secondary_lateral_damping=10%", "--output", str(out))  # fmt: skip
+    assert code == 2 and "not differentiable at zero creepage" in err
+    assert len(err.strip().splitlines()) == 1 and not out.exists()

@@ -170,7 +170,6 @@ def verdict_text(name, summary):
         ),
     ]
     lines.append(lyapunov_text(summary["lyapunov"]))
-    lines += slope_text(summary)
     lines += [
         f"  {e['kind']} at {e['speed_km_h']:.1f} km/h, {e['amplitude_mm']:.2f} mm"
         for e in summary["events"]
@@ -183,20 +182,6 @@ def verdict_text(name, summary):
     elif summary["partial"]:
         lines.append(f"partial branch: {summary['stopped']}")
     return "\n".join(lines)
-
-
-def slope_text(summary):
-    """Why the Hopf point is not the linear critical speed where the creep law's slope at
-    zero creepage is not Kalker's (Polach's): [] where it is."""
-    ratio = summary["creep_slope_at_zero"]
-    if ratio == 1.0:
-        return []
-    shift = summary["hopf_speed_km_h"] / summary["linear_critical_speed_km_h"] - 1
-    return [
-        f"the creep law's slope at zero creepage is {ratio:g} of Kalker's (the linear "
-        f"model's): the Hopf point, {shift:+.1%} from the linear critical speed, is the "
-        "nonlinear vehicle's own"
-    ]
 
 
 def lyapunov_text(lyapunov):
@@ -349,7 +334,6 @@ def time_domain_verdict(args, nonlinear, hopf, linear, speeds):
         "hopf_speed_km_h": rounded_km_h(hopf.speed),
         "hopf": None,
         "lyapunov": first_lyapunov(nonlinear, hopf).as_dict(),
-        "creep_slope_at_zero": nonlinear.law.slope_at_zero,
         "hopf_evidence": f"not judged: --method {args.method} follows no branch "
         "(--method continuation does)",
         "contact_smoothing_mm": round(nonlinear.contact_smoothing * 1e3, 4),
@@ -437,7 +421,6 @@ def time_domain_text(name, summary):
         f"kind from a branch {summary['hopf_evidence']}); contact table smoothed over "
         f"{summary['contact_smoothing_mm']:g} mm",
         lyapunov_text(summary["lyapunov"]),
-        *slope_text(summary),
     ]
     shown = "none stated" if nonlinear is None else f"{nonlinear:.1f} km/h"
     if summary["method"] == "fold":

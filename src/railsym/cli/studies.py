@@ -270,6 +270,7 @@ def cmd_study(args):
 def _fold_rows(args):
     """(vehicle, FoldRows) of study --nonlinear's options, the base set's nonlinear
     vehicle built once so that what no row could run is refused before any row."""
+    from ..nonlinear.continuation import ContinuationError, require_jacobian
     from ..nonlinear.fold import Search
     from ..studies.nonlinear import FoldRows
     from ..units import KMH
@@ -283,7 +284,10 @@ def _fold_rows(args):
             "states is the fold of the flange-bounded cycles; on the linear model's cone use "
             "sweep --nonlinear or critical-speed --nonlinear"
         )
-    contact.on(vehicle)
+    try:
+        require_jacobian(contact.on(vehicle))
+    except ContinuationError as exc:
+        raise InputError(str(exc)) from None
     how = Search(rate=args.ramp_rate * KMH)
     if args.kick is not None:
         how = Search(rate=how.rate, kick=args.kick, kick_fraction=None)

@@ -180,11 +180,9 @@ class CreepLaw:
     name = ""
     label = ""
 
-    @property
-    def slope_at_zero(self) -> float:
-        """The slope of the longitudinal and lateral creep forces at zero creepage over
-        Kalker's (the linear model's): 1, but for Polach's reduction."""
-        return 1.0
+    #: Whether the forces have a derivative at zero creepage (a Jacobian at rest, and so
+    #: a Hopf point of the steady state): not Polach's (its docstring).
+    differentiable_at_zero = True
 
     def __call__(self, creepage, normal_force, patch, *, speed, jacobian=True):
         xi, load, speed = _checked_inputs(creepage, normal_force, speed, patch)
@@ -356,17 +354,19 @@ class Polach(CreepLaw):
     coefficient), and with c_jj between c11 and c22 for combined creepage. Polach requires
     kS <= kA <= 1; then |F| <= μN without spin. With spin, F_yS can carry the resultant past
     μN (found up to 1.17 μN for a/b = 8 on the wet set); railsym then scales (Fx, Fy) down
-    to μN, Coulomb's bound on the tangential force (its addition, not Polach's)."""
+    to μN, Coulomb's bound on the tangential force (its addition, not Polach's).
+
+    Not differentiable at zero creepage: c_jj follows the creepage's direction, so the
+    lateral force's slope is (kA + kS)/2 f22 at zero creepage and (kA + kS)/2 f11 beside
+    a longitudinal creepage however small (1e-9 and 1e-6: tested). The steady state has no
+    Jacobian, and no Hopf point: manchester1's small cycles stand at 293.5 km/h at every
+    amplitude to 0.02 mm, where the crossing of the slopes along the axes lies at 280.2
+    km/h (README)."""
 
     name, label = "polach", "Polach"
+    differentiable_at_zero = False
 
     friction: float
-
-    @property
-    def slope_at_zero(self) -> float:
-        """(kA + kS)/2 (class docstring); the spin moment is reduced alike, the lateral
-        force of spin is Kalker's f23 at zero creepage."""
-        return 0.5 * (self.adhesion_reduction + self.slip_reduction)
     adhesion_reduction: float = 1.0
     slip_reduction: float = 1.0
     friction_ratio: float = 1.0

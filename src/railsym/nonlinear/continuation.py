@@ -163,13 +163,11 @@ class Branch:
         return min(below) if below else None
 
 
-def hopf_point(vehicle, linear_speed, *, bracket=0.05, speed_range=None):
+def hopf_point(vehicle, linear_speed, *, bracket=0.05):
     """The Hopf point of x = 0 nearest the linear critical speed `linear_speed` [m/s]:
     where the oscillatory eigenvalue of the exact Jacobian at rest crosses the imaginary
-    axis (Brent's method within +-bracket of it). Where it does not cross there, and a
-    `speed_range` is given, the first crossing in that range: a creep law whose slope at
-    zero creepage is not Kalker's (Polach's (kA + kS)/2) moves the Hopf point away from
-    the linear model's critical speed."""
+    axis (Brent's method within +-bracket of it)."""
+    require_jacobian(vehicle)
     rest = np.zeros(2 * vehicle.n)
 
     def growth(v):
@@ -178,16 +176,10 @@ def hopf_point(vehicle, linear_speed, *, bracket=0.05, speed_range=None):
 
     low, high = linear_speed * (1 - bracket), linear_speed * (1 + bracket)
     if not growth(low) < 0 < growth(high):
-        found = None if speed_range is None else _first_crossing(growth, speed_range)
-        if found is None:
-            where = "" if speed_range is None else " or in " + _km_h(speed_range)
-            raise ContinuationError(
-                f"no Hopf point of the nonlinear vehicle's steady state within {bracket:.0%} "
-                f"of the linear critical speed {linear_speed * 3.6:.1f} km/h{where}: the "
-                "branch cannot start"
-                + ("" if speed_range is None else "; widen --speed-range")
-            )
-        low, high = found
+        raise ContinuationError(
+            f"no Hopf point of the nonlinear vehicle's steady state within {bracket:.0%} of "
+            f"the linear critical speed {linear_speed * 3.6:.1f} km/h: the branch cannot start"
+        )
     speed = brentq(growth, low, high, xtol=1e-9 * linear_speed)
     lam, vectors = np.linalg.eig(vehicle.jacobian(rest, speed))
     j = int(np.argmax(np.where(lam.imag > 1e-6, lam.real, -np.inf)))
@@ -196,25 +188,17 @@ def hopf_point(vehicle, linear_speed, *, bracket=0.05, speed_range=None):
     return Hopf(speed, float(lam[j].imag), vector)
 
 
-#: Grid [m/s] on which the Hopf point is looked for away from the linear critical speed.
-HOPF_SCAN_STEP = 5 * KMH
-
-
-def _first_crossing(growth, speed_range):
-    """(low, high) around the first speed of `speed_range` where `growth` turns from
-    negative to positive on a grid of HOPF_SCAN_STEP, or None."""
-    low, high = speed_range
-    speeds = np.unique(np.append(np.arange(low, high, HOPF_SCAN_STEP), high))
-    values = [growth(v) for v in speeds]
-    for a, b, ga, gb in zip(speeds[:-1], speeds[1:], values[:-1], values[1:], strict=True):
-        if ga < 0 < gb:
-            return float(a), float(b)
-    return None
-
-
-def _km_h(speed_range):
-    low, high = (v / KMH for v in speed_range)
-    return f"{low:g}-{high:g} km/h"
+def require_jacobian(vehicle):
+    """ContinuationError where the creep law has no derivative at zero creepage
+    (Polach's): the steady state then has no Jacobian, and no Hopf point."""
+    law = vehicle.law
+    if not law.differentiable_at_zero:
+        raise ContinuationError(
+            f"{law.label}'s creep law is not differentiable at zero creepage (its creep "
+            "coefficient follows the creepage's direction): the steady state has no Hopf "
+            "point to start a branch from or to judge; use shen-hedrick-elkins or linear "
+            "for the nonlinear critical speed, or railsym simulate with it"
+        )
 
 
 def start_point(vehicle, speed_range):
@@ -225,11 +209,12 @@ def start_point(vehicle, speed_range):
 
     linear = critical_speed(vehicle.linear, speed_range=speed_range)
     if linear.critical_speed is None or not linear.mode.oscillatory:
+        low, high = (v / KMH for v in speed_range)
         raise ContinuationError(
-            f"no Hopf point of the linear model in {_km_h(speed_range)} "
+            f"no Hopf point of the linear model in {low:g}-{high:g} km/h "
             f"({linear.status}): the branch cannot start; widen --speed-range"
         )
-    return hopf_point(vehicle, linear.critical_speed, speed_range=speed_range), linear
+    return hopf_point(vehicle, linear.critical_speed), linear
 
 
 class Continuation:

@@ -196,7 +196,6 @@ def summary(branch, linear_speed):
         "hopf": branch.kind,
         "hopf_evidence": hopf_kind(branch)[1],
         "lyapunov": first_lyapunov(branch.vehicle, branch.hopf).as_dict(),
-        "creep_slope_at_zero": branch.vehicle.law.slope_at_zero,
         "contact_smoothing_mm": round(getattr(branch.vehicle, "contact_smoothing", 0.0) * 1e3, 4),
         "nonlinear_critical_speed_km_h": rounded_km_h(branch.nonlinear_critical_speed()),
         "events": events_as_read(branch),

@@ -24,7 +24,13 @@ from typing import ClassVar
 from ..contact.quasilinear import PARAMETERS
 from ..errors import ParameterError
 from ..linear.sensitivity import Sweep
-from ..nonlinear.continuation import ContinuationError, Settings, follow, start_point
+from ..nonlinear.continuation import (
+    ContinuationError,
+    Settings,
+    follow,
+    require_jacobian,
+    start_point,
+)
 from ..nonlinear.fold import Search, search
 from ..nonlinear.lyapunov import first_lyapunov
 from ..nonlinear.system import Contact
@@ -101,7 +107,10 @@ def check(case, name, values):
     if not 1 <= len(values) <= MAX_VALUES:
         raise ParameterError(f"give 1 to {MAX_VALUES} values, got {len(values)}")
     for value in values:
-        case.vehicle(name, value)
+        try:
+            require_jacobian(case.vehicle(name, value))
+        except ContinuationError as exc:
+            raise ParameterError(str(exc)) from None
 
 
 def row(case, name, value):
