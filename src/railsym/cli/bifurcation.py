@@ -49,7 +49,7 @@ def register(command):
 def branch_options(p, *, contact=True):
     """Options of the branch (and, with `contact`, the profile and creep options)."""
     if contact:
-        _contact_options(p)
+        _contact_options(p, hopf=True)
     add(
         p,
         "--points",

@@ -120,14 +120,17 @@ def _run_options(p):
     )
 
 
-def _contact_options(p):
+def _contact_options(p, *, hopf=False):
+    """The creep law's options; with `hopf` (a command that needs the steady state's Hopf
+    point) the help says that Polach's law is refused there."""
+    refused = " (refused here: it has no Hopf point; railsym simulate runs it)" if hopf else ""
     add(
         p,
         "--creep-law",
         choices=CREEP_LAWS,
         default=CREEP_LAW,
         help="creep forces: Kalker linear, Shen-Hedrick-Elkins (saturating at mu N) or "
-        f"Polach (default {CREEP_LAW})",
+        f"Polach{refused} (default {CREEP_LAW})",
     )
     add(
         p,

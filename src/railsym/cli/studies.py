@@ -153,7 +153,7 @@ def nonlinear_study_options(p):
         "stable cycles, found from a ramp's cycle (as critical-speed --nonlinear --method "
         "fold); seconds a row",
     )
-    _contact_options(p)
+    _contact_options(p, hopf=True)
     add(
         p,
         "--contact-smoothing",
