@@ -217,6 +217,9 @@ def test_bad_profiles_one_line_exit_2_nothing_written(
         ("critical-speed", ["--gauge", "wide"], "--gauge"),
         ("critical-speed", ["--gauge", "1435", "--inclination", "1:5"], "at most 1:10"),
         ("critical-speed", ["--gauge", "1435", "--amplitude", "-1"], "[0, 20]"),
+        # a micrometre at least: 1e-300 mm underflowed the regression's A^3 (a warning line)
+        ("critical-speed", ["--gauge", "1435", "--amplitude", "1e-300"], "below 0.001 mm"),
+        ("conicity", ["--gauge", "1435", "--amplitudes", "1e-300"], "below 0.001 mm"),
     ],
 )
 def test_bad_set_ups_one_line_exit_2_nothing_written(

@@ -43,6 +43,9 @@ QUADRATURE_NODES = 256
 ANNEX_B = "EN 15302 Annex B: integration of the kinematic oscillation, Klingel's formula"
 ANNEX_C = "EN 15302 Annex C: linear regression of delta_r over +-amplitude"
 MAX_AMPLITUDES = 10_000
+#: Least amplitude [mm]: a micrometre, below any measured profile's resolution; smaller
+#: ones only make the regression's A^3 underflow (1e-300 mm divided by zero).
+MIN_AMPLITUDE_MM = 1e-3
 
 
 @dataclasses.dataclass(frozen=True)
@@ -135,6 +138,11 @@ def _checked_amplitudes(table, amplitudes_mm):
     bad = amplitude[~(np.isfinite(amplitude) & (amplitude > 0))]
     if bad.size:
         raise AmplitudeError(f"amplitude {bad[0]:g} mm must be a finite length > 0")
+    if amplitude.min() < MIN_AMPLITUDE_MM:
+        raise AmplitudeError(
+            f"amplitude {amplitude.min():g} mm is below {MIN_AMPLITUDE_MM:g} mm (a "
+            "micrometre): no profile is known that finely"
+        )
     top = max_amplitude_mm(table)
     if top <= 0.0:
         raise AmplitudeError(
