@@ -125,6 +125,21 @@ def test_a_nonlinear_study_extends_and_runs_on_workers(tmp_path):
     assert [r["status"] for r in rows_of(path)] == ["stated"] * 3
 
 
+@pytest.mark.slow
+def test_a_nonlinear_study_on_a_dask_local_cluster_equals_the_serial_one(tmp_path):
+    """The row evaluator (contact, search, speed range) pickled to Dask workers gives the
+    same rows, byte for byte."""
+    pytest.importorskip("dask.distributed")
+    wheelset = vehicle("wheelset_restrained")
+    variation = study.parse_variation(["restraint_yaw_stiffness=15%"], wheelset.model)
+    plan = study.design(wheelset, "grid", variation, levels=2)
+    evaluate = FoldRows(contact=CONTACT, speed_range=(5 * KMH, 700 * KMH))
+    a, _ = study.run(wheelset, plan, tmp_path / "serial", evaluate=evaluate)
+    b, _ = study.run(wheelset, plan, tmp_path / "dask", evaluate=evaluate, scheduler="local",
+                     workers=2)  # fmt: skip
+    assert a.read_text() == b.read_text() and a.read_text().count(",stated,") == 2
+
+
 def test_the_parquet_table_types_the_nonlinear_columns(tmp_path):
     """Floats, an int orbit count and text; a row whose linear model has no Hopf point in
     the range says so, its speeds null."""
