@@ -106,6 +106,10 @@ def test_a_nonlinear_study_is_not_appended_to_another(grid, capsys):
     code, out, _ = run(capsys, *_STUDY, *common)  # the same study: nothing left to run
     assert code == 0 and "(0 run now, 3 already there)" in out
     assert (grid / "study.csv").read_text() == before
+    speeds = [float(r["nonlinear_critical_speed_km_h"]) for r in rows_of(grid / "study.csv")]
+    least = min(speeds)
+    said = f"lowest nonlinear critical speed: {least:.1f} km/h, row {speeds.index(least)} (3 of 3"
+    assert said in out
 
 
 def test_a_nonlinear_study_extends_and_runs_on_workers(tmp_path):

@@ -201,3 +201,23 @@ def test_study_command_writes_parquet(tmp_path):
 
     assert pq.read_table(tmp_path / "study.parquet").num_rows == 3
     assert json.loads((tmp_path / "study.json").read_text())["rows"] == 3
+
+
+def test_the_lowest_critical_speed_is_read_back_from_either_table(small, tmp_path):
+    """What a tolerance study is run for: the least value of the table's speed column,
+    its row, and how many rows state one; the same from the CSV and the Parquet table."""
+    import csv
+
+    path, _ = run(small, tmp_path / "csv", samples=6)
+    with open(path, newline="") as f:
+        column = [r["linear_critical_speed_km_h"] for r in csv.DictReader(f)]
+    stated = {k: float(v) for k, v in enumerate(column) if v}
+    found = study.lowest(path, study.LinearRows())
+    assert found["lowest_km_h"] == min(stated.values()) and found["rows"] == 6
+    assert stated[found["lowest_row"]] == found["lowest_km_h"]
+    assert found["rows_stating_it"] == len(stated)
+    pytest.importorskip("pyarrow")
+    folder, _ = run(small, tmp_path / "parquet", samples=6, table="parquet")
+    typed = study.lowest(folder, study.LinearRows())
+    assert typed["lowest_row"] == found["lowest_row"] and typed["rows"] == 6
+    assert typed["lowest_km_h"] == pytest.approx(found["lowest_km_h"], abs=0.005)

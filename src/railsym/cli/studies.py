@@ -251,11 +251,13 @@ def cmd_study(args):
             scheduler=args.scheduler,
             table=args.format,
         )
+    least = study.lowest(path, evaluate)
     summary = {
         "file": str(path),
         "rows": len(plan.rows),
         "run_now": done,
         "resumed_from": len(plan.rows) - done,
+        "lowest": least,
     }
     if args.json:
         print_json(summary, args)
@@ -264,7 +266,18 @@ def cmd_study(args):
     if args.nonlinear:
         print(evaluate.contact.words())
     print(f"{path}: {len(plan.rows)} rows ({done} run now, {len(plan.rows) - done} already there)")
+    print(_lowest_text(least, args.nonlinear))
     return 0
+
+
+def _lowest_text(least, nonlinear):
+    what = "nonlinear critical speed" if nonlinear else "linear critical speed"
+    if least["lowest_km_h"] is None:
+        return f"no row states a {what} (see each row's status)"
+    return (
+        f"lowest {what}: {least['lowest_km_h']:.1f} km/h, row {least['lowest_row']} "
+        f"({least['rows_stating_it']} of {least['rows']} rows state one)"
+    )
 
 
 def _fold_rows(args):

@@ -211,6 +211,7 @@ class FoldRows:
     speed_range: tuple
     how: Search = field(default_factory=Search)
     columns: ClassVar = FOLD_COLUMNS
+    speed_column: ClassVar = "nonlinear_critical_speed_km_h"
 
     def key(self) -> dict:
         """What fixes the rows beyond the design (in the study's digest)."""

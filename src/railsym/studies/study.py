@@ -31,7 +31,7 @@ from ..units import KMH
 from ..vehicle.generated import load_model
 from ..vehicle.parameters import assignment, check_value, select
 from ..vehicle.vehicle import Vehicle
-from .tables import FORMATS, LINEAR_COLUMNS, open_table, require_pyarrow
+from .tables import FORMATS, LINEAR_COLUMNS, open_table, read_column, require_pyarrow
 
 #: A design larger than this is refused: its size is a typing mistake, not a study.
 MAX_ROWS = 1_000_000
@@ -161,6 +161,7 @@ class LinearRows:
 
     speed_range: tuple = SPEED_RANGE
     columns: ClassVar = LINEAR_COLUMNS
+    speed_column: ClassVar = "linear_critical_speed_km_h"
 
     def key(self):
         """What fixes a row beyond the design (None: nothing, so old studies resume)."""
@@ -181,6 +182,22 @@ class LinearRows:
             "frequency_hz": mode.frequency_hz if mode else None,
             "status": result.status,
         }
+
+
+def lowest(path, evaluate) -> dict:
+    """The least critical speed in a study's table (the nonlinear one for FoldRows), its
+    row, and how many rows state one: the figure a tolerance study is run for."""
+    column = evaluate.speed_column
+    values = read_column(Path(path), column)
+    stated = [(v, k) for k, v in enumerate(values) if v is not None]
+    least = min(stated, default=(None, None))
+    return {
+        "column": column,
+        "lowest_km_h": least[0],
+        "lowest_row": least[1],
+        "rows_stating_it": len(stated),
+        "rows": len(values),
+    }
 
 
 @contextmanager

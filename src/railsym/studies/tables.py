@@ -118,6 +118,16 @@ class CsvTable:
             os.fsync(f.fileno())
 
 
+def read_column(path: Path, name: str) -> list:
+    """The values of result column `name` of a study's table (its CSV file or Parquet
+    folder), in row order; None where a row has none."""
+    if path.suffix == ".csv":
+        with open(path, newline="", encoding="utf-8") as f:
+            return [float(r[name]) if r[name] else None for r in csv.DictReader(f)]
+    _, pq = require_pyarrow()
+    return pq.read_table(path, columns=[name]).column(name).to_pylist()
+
+
 def _not_more_than(path, done, rows):
     if done > rows:
         raise ParameterError(f"{path} already has {done} rows, more than the {rows} asked for")
