@@ -646,7 +646,11 @@ def test_polachs_law_has_no_slope_at_zero_creepage():
 def test_a_branch_with_polachs_law_is_refused_saying_why(tmp_path, capsys):
     """No Hopf point to start from: one line, exit 2, nothing written (it used to start
     from the crossing of the slopes along the axes, 280.2 km/h on manchester1, where no
-    small cycle is: they stand at 293.5 km/h)."""
+    small cycle is: they stand at 293.5 km/h). The methods that only simulate run it:
+    icf37 on S1002/60E1 with a 5 mm kick hunts at 500 km/h and not at 450, and states
+    no Hopf point or Lyapunov coefficient."""
+    import json
+
     out = tmp_path / "bif"
     polach = ["--model", "manchester1", "--creep-law", "polach", "--speed-range", "5", "700"]
     for argv in (["bifurcation", *polach, "--output", str(out)],
@@ -655,6 +659,16 @@ def test_a_branch_with_polachs_law_is_refused_saying_why(tmp_path, capsys):
         assert code == 2 and "not differentiable at zero creepage" in err, err
         assert len(err.strip().splitlines()) == 1
     assert not out.exists()
+    code, text, _ = run(capsys, "critical-speed", "--nonlinear", "--model", "icf37",
+                        "--creep-law", "polach", "--wheel", "S1002", "--rail", "60E1",
+                        "--gauge", "indian-broad", "--flange-back", "1600", "--speed-range",
+                        "5", "700", "--method", "excitation", "--speeds", "450", "500",
+                        "--kick", "5mm", "--json")  # fmt: skip
+    found = json.loads(text)
+    assert code == 0 and found["hopf_speed_km_h"] is None and found["lyapunov"] is None
+    assert "not differentiable" in found["hopf_evidence"]
+    assert found["nonlinear_critical_speed_km_h"] == 500
+    assert found["excitation"]["died_out_below_km_h"] == 450
 
 
 def test_the_fold_converges_as_the_smoothing_width_shrinks():

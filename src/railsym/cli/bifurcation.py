@@ -77,9 +77,12 @@ def branch_options(p, *, contact=True):
     )
 
 
-def setup(args):
+def setup(args, *, simulated=False):
     """(nonlinear vehicle, Hopf point, linear CriticalSpeed) of the options, every input
-    checked; None after a dry run."""
+    checked; None after a dry run. `simulated`: for a method that only simulates (ramp,
+    excitation), which a creep law without a Hopf point (Polach's) may use: its Hopf
+    point is then None."""
+    from ..linear.stability import critical_speed
     from ..nonlinear.continuation import ContinuationError, start_point
 
     nonlinear = nonlinear_contact(args).on(base_vehicle(args))
@@ -87,6 +90,8 @@ def setup(args):
         raise InputError("--start-amplitude must be > 0")
     if dry_run(args):
         return None
+    if simulated and not nonlinear.law.differentiable_at_zero:
+        return nonlinear, None, critical_speed(nonlinear.linear, speed_range=args.speed_range)
     try:
         hopf, linear = start_point(nonlinear, args.speed_range)
     except ContinuationError as exc:
@@ -331,15 +336,19 @@ def time_domain_verdict(args, nonlinear, hopf, linear, speeds):
 
     found = {
         "linear_critical_speed_km_h": rounded_km_h(linear.critical_speed),
-        "hopf_speed_km_h": rounded_km_h(hopf.speed),
+        "hopf_speed_km_h": None if hopf is None else rounded_km_h(hopf.speed),
         "hopf": None,
-        "lyapunov": first_lyapunov(nonlinear, hopf).as_dict(),
+        "lyapunov": None if hopf is None else first_lyapunov(nonlinear, hopf).as_dict(),
         "hopf_evidence": f"not judged: --method {args.method} follows no branch "
         "(--method continuation does)",
         "contact_smoothing_mm": round(nonlinear.contact_smoothing * 1e3, 4),
         "method": args.method,
         "kick_mm": args.kick * 1e3,
     }
+    if hopf is None:
+        found["hopf_evidence"] = (
+            f"none: {nonlinear.law.label}'s creep law is not differentiable at zero creepage"
+        )
     if args.method == "excitation":
         from ..nonlinear.excitation import excitation
 
@@ -415,13 +424,20 @@ def _ramp(args, nonlinear, speeds):
 def time_domain_text(name, summary):
     """The time-domain verdict in words, one line per speed for the excitation method."""
     nonlinear = summary["nonlinear_critical_speed_km_h"]
+    linear, hopf = summary["linear_critical_speed_km_h"], summary["hopf_speed_km_h"]
     lines = [
-        f"{name}: linear critical speed {summary['linear_critical_speed_km_h']:.1f} km/h; "
-        f"Hopf point of the nonlinear vehicle {summary['hopf_speed_km_h']:.1f} km/h (its "
-        f"kind from a branch {summary['hopf_evidence']}); contact table smoothed over "
-        f"{summary['contact_smoothing_mm']:g} mm",
-        lyapunov_text(summary["lyapunov"]),
+        f"{name}: linear critical speed "
+        + ("none in the range" if linear is None else f"{linear:.1f} km/h")
+        + "; Hopf point of the nonlinear vehicle "
+        + (
+            summary["hopf_evidence"]
+            if hopf is None
+            else f"{hopf:.1f} km/h (its kind from a branch {summary['hopf_evidence']})"
+        )
+        + f"; contact table smoothed over {summary['contact_smoothing_mm']:g} mm",
     ]
+    if summary["lyapunov"] is not None:
+        lines.append(lyapunov_text(summary["lyapunov"]))
     shown = "none stated" if nonlinear is None else f"{nonlinear:.1f} km/h"
     if summary["method"] == "fold":
         ramp = summary["ramp"]

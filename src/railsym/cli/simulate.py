@@ -123,7 +123,12 @@ def _run_options(p):
 def _contact_options(p, *, hopf=False):
     """The creep law's options; with `hopf` (a command that needs the steady state's Hopf
     point) the help says that Polach's law is refused there."""
-    refused = " (refused here: it has no Hopf point; railsym simulate runs it)" if hopf else ""
+    refused = (
+        " (it has no Hopf point: only simulations take it, railsym simulate and "
+        "critical-speed --nonlinear --method ramp or excitation)"
+        if hopf
+        else ""
+    )
     add(
         p,
         "--creep-law",

@@ -241,7 +241,7 @@ def _nonlinear_verdict(args):
 
     refuse_unused(args, "--threshold", "with --nonlinear")
     speeds = check_method_options(args)
-    made = setup(args)
+    made = setup(args, simulated=args.method in ("ramp", "excitation"))
     if made is None:
         return 0
     nonlinear, hopf, linear = made

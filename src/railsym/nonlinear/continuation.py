@@ -197,7 +197,8 @@ def require_jacobian(vehicle):
             f"{law.label}'s creep law is not differentiable at zero creepage (its creep "
             "coefficient follows the creepage's direction): the steady state has no Hopf "
             "point to start a branch from or to judge; use shen-hedrick-elkins or linear "
-            "for the nonlinear critical speed, or railsym simulate with it"
+            "for it, or with this law critical-speed --nonlinear --method ramp or excitation "
+            "(they simulate)"
         )
 
 
