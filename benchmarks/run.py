@@ -377,12 +377,12 @@ def _nonlinear_study_row():
     speeds = (5 * KMH, 700 * KMH)
     name = "restraint_yaw_stiffness"
     plan = study.design(wheelset, "grid", {name: ("value", 4e6, 1e7)}, levels=5)
+    evaluate = FoldRows(contact=contact, speed_range=speeds)
     with tempfile.TemporaryDirectory() as tmp:
         start = time.process_time()
-        path, _ = study.run(wheelset, plan, Path(tmp), evaluate=FoldRows(contact=contact,
-                            speed_range=speeds))  # fmt: skip
+        path, _ = study.run(wheelset, plan, Path(tmp), evaluate=evaluate)
         ours = time.process_time() - start
-        stated = path.read_text().count(",stated,")
+        stated = study.lowest(path, evaluate)["rows_stating_it"]
     branch = Settings(points=110, speed_range=speeds, start_amplitude=2e-5)
     case = Case(model=wheelset.name, params=wheelset.params, contact=contact, settings=branch)
     start = time.process_time()
@@ -407,14 +407,12 @@ def _fold_rows(name, vehicle, *, ramp_from, kick, slow):
     the row runs from 350 km/h, where a 5 mm kick hunts). CPU time (time.process_time) for
     both: the development machine is shared, and its wall clock says more of the others'
     runs."""
-    from railsym.linear.stability import critical_speed
-    from railsym.nonlinear.continuation import hopf_point
+    from railsym.nonlinear.continuation import start_point
     from railsym.nonlinear.fold import fold_from_ramp
     from railsym.nonlinear.ramp import ramp
 
     start = time.process_time()
-    linear = critical_speed(vehicle.linear, speed_range=(5 * KMH, 700 * KMH)).critical_speed
-    hopf = hopf_point(vehicle, linear)
+    hopf, _ = start_point(vehicle, (5 * KMH, 700 * KMH))
     caught = ramp(
         vehicle, start_speed=ramp_from * KMH, end_speed=100 * KMH, rate=5 * KMH, kick=kick
     )

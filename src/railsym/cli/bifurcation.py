@@ -381,16 +381,17 @@ def _fold(nonlinear, hopf, caught, stopped, kick):
     from ..nonlinear.fold import verdict
     from ..nonlinear.verdict import events_as_read, rounded_km_h
 
-    out = {"ramp_rate_km_h_per_s": caught.rate / KMH, "ramp": caught.as_dict()}
     found = verdict(nonlinear, hopf, caught, kick)
-    out |= {
+    stretch = found.stretch
+    out = {
+        "ramp_rate_km_h_per_s": caught.rate / KMH,
+        "ramp": caught.as_dict(),
         "nonlinear_critical_speed_km_h": rounded_km_h(found.speed),
         "partial": found.speed is None,
-        "stopped": found.reason,
+        "stopped": (stopped or found.reason) if stretch is None else found.reason,
     }
-    if found.stretch is None:
-        return out | {"stopped": stopped or found.reason}
-    stretch = found.stretch
+    if stretch is None:
+        return out
     return out | {
         "fold": {
             "orbits": len(stretch.orbits),

@@ -122,7 +122,7 @@ def _run_options(p):
 
 def _contact_options(p, *, hopf=False):
     """The creep law's options; with `hopf` (a command that needs the steady state's Hopf
-    point) the help says that Polach's law is refused there."""
+    point) the help says that only simulations take Polach's law."""
     refused = (
         " (it has no Hopf point: only simulations take it, railsym simulate and "
         "critical-speed --nonlinear --method ramp or excitation)"
@@ -181,12 +181,6 @@ def _integration_options(p):
     )
 
 
-def _table(args, vehicle):
-    """The contact table of the profile options, or None (no profile option given)."""
-    profiles = profiles_of(args)
-    return None if profiles is None else profiles.table(vehicle)
-
-
 def profiles_of(args):
     """The Profiles of the profile options (one given, the others default to S1002, 60E1,
     standard gauge, 1:40), or None (none given)."""
@@ -205,8 +199,8 @@ def profiles_of(args):
 
 
 def nonlinear_contact(args):
-    """The nonlinear contact of the profile, creep and smoothing options
-    (railsym.studies.nonlinear.Contact)."""
+    """The nonlinear contact (railsym.nonlinear.system.Contact) of the profile, creep and
+    smoothing options (a command without --contact-smoothing: the table as computed)."""
     from ..nonlinear.system import Contact
 
     law, friction, surface = _law(args)
@@ -215,7 +209,7 @@ def nonlinear_contact(args):
         creep=law,
         friction=friction,
         surface=surface,
-        smoothing=args.contact_smoothing * 1e-3,
+        smoothing=getattr(args, "contact_smoothing", 0.0) * 1e-3,
     )
 
 
@@ -278,15 +272,9 @@ def _speeds(args):
 
 def _setup(args):
     """Every input checked: (nonlinear vehicle, speed profiles, track)."""
-    from ..nonlinear.system import NonlinearVehicle
-
     vehicle = base_vehicle(args)
     speeds = _speeds(args)
-    name, friction, surface = _law(args)
-    table = _table(args, vehicle)
-    nonlinear = NonlinearVehicle(
-        vehicle, table=table, creep=name, friction=friction, surface=surface
-    )
+    nonlinear = nonlinear_contact(args).on(vehicle)
     return nonlinear, speeds, _track(args, speeds)
 
 

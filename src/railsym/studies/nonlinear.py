@@ -214,16 +214,17 @@ class FoldRows:
     speed_column: ClassVar = "nonlinear_critical_speed_km_h"
 
     def key(self) -> dict:
-        """What fixes the rows beyond the design (in the study's digest)."""
-        return {"nonlinear": self.describe()["nonlinear"]}
+        """What fixes the rows beyond the design (in the study's digest): the settings,
+        not their wording."""
+        return {"nonlinear": {"contact": asdict(self.contact), "search": asdict(self.how)}}
 
     def describe(self) -> dict:
         """The study record's account of the rows (study.json)."""
+        settings = self.key()["nonlinear"]
         return {
             "nonlinear": {
-                "contact": asdict(self.contact),
+                **settings,
                 "contact_words": self.contact.words(),
-                "search": asdict(self.how),
                 "method": "fold from a ramp's cycle (railsym.nonlinear.fold.search)",
             }
         }
