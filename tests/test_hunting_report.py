@@ -34,6 +34,21 @@ def test_the_section_states_the_fold_of_the_branch():
     assert "nonlinear_critical_speed_mu0.4.png" in figures
 
 
+@needs_compiler
+def test_a_section_whose_ramps_cannot_run_says_so():
+    """Every ramp start above the 600 km/h a run may go (the restrained wheelset's Hopf
+    point is at 491 km/h): the section says no ramp ran and states no nonlinear critical
+    speed, instead of failing (it read the ramp's speed of a ramp that never ran)."""
+    nonlinear = wheelset(True)
+    options = HuntingOptions(
+        creep="linear", frictions=(0.4,), smoothing=0.0, search=Search(start_fractions=(1.3,))
+    )
+    figures = {}
+    text = "\n".join(hunting_section(nonlinear.linear, nonlinear.table, options, figures))
+    assert "none ran: no ramp start at or below 600 km/h" in text
+    assert "| nonlinear critical speed | not stated: no ramp start" in text and not figures
+
+
 def test_report_nonlinear_needs_profiles(tmp_path, capsys):
     code, out, err = run(
         capsys, "report", "--model", "icf37", "--nonlinear", "--output", str(tmp_path / "r")

@@ -103,7 +103,14 @@ def _figure(start, fold, summary, *, speed, clearance, friction, figures):
 
 def _rows(summary, caught, kick, fold, speed, why):
     lyapunov = summary["lyapunov"]
-    ramp_said = "hunting did not stop" if caught.speed is None else f"{caught.speed / KMH:.1f} km/h"
+    if caught is None:  # no ramp could run (every start diverged, or lay above 600 km/h)
+        ramp = f"| ramp: a {kick * 1e3:.1f} mm kick | none ran: {why} |"
+    else:
+        said = "hunting did not stop" if caught.speed is None else f"{caught.speed / KMH:.1f} km/h"
+        ramp = (
+            f"| ramp: {caught.rate / KMH:g} km/h per s from {caught.start_speed / KMH:.0f} km/h, "
+            f"a {kick * 1e3:.1f} mm kick | hunting stops at {said} |"
+        )
     lines = [
         "| quantity | value |",
         "|---|---|",
@@ -113,8 +120,7 @@ def _rows(summary, caught, kick, fold, speed, why):
         f"| its kind from the branch's first {summary['orbits']} orbits | {summary['hopf']}: "
         f"{summary['hopf_evidence']} |",
         f"| its kind from the field | {lyapunov['kind']} (order {lyapunov['order']}) |",
-        f"| ramp: {caught.rate / KMH:g} km/h per s from {caught.start_speed / KMH:.0f} km/h, "
-        f"a {kick * 1e3:.1f} mm kick | hunting stops at {ramp_said} |",
+        ramp,
     ]
     if speed is not None:
         lines.append(
