@@ -272,6 +272,34 @@ def test_the_default_smoothing_moves_a_flanging_curve_by_under_one_percent(coach
         assert y_b == pytest.approx(y_a, rel=rel, abs=0.5)
 
 
+def test_a_wheel_in_flange_contact_says_what_its_track_plane_creep_forces_leave_out(
+    coach, s1002_broad
+):
+    """The single contact point's creep forces lie in the track plane: on a steep flange
+    that leaves out the lateral creep force's vertical part, |Fy| sin(gamma), and reads
+    the friction limit at Q instead of Q / cos(gamma). A wheel in flange contact says so
+    with both amounts; the wheels on their treads say nothing."""
+    curve = SteadyCurve(300.0, 90.0, 60 / 3.6, "left", 1750.0)
+    nonlinear = NonlinearVehicle(
+        coach, table=s1002_broad, creep="shen-hedrick-elkins", friction=0.4,
+        contact_smoothing=5e-4,
+    )  # fmt: skip
+    result = curving_result(steady_curving(nonlinear, curve))
+    flanging = [
+        (axle, wheel)
+        for axle in result.axles
+        for wheel in axle.wheels.values()
+        if wheel.flange_contact
+    ]
+    assert flanging and len(result.notes) == len(flanging)
+    for (axle, wheel), note in zip(flanging, result.notes, strict=True):
+        gamma = wheel.contact_angle_rad
+        part = abs(wheel.creep_force_kn[1]) * np.sin(gamma)
+        assert note.startswith(f"{axle.name} {wheel.side} wheel")
+        assert f"up to {part:.3g} kN" in note
+        assert f"({100 / np.cos(gamma) - 100:.2g} % more)" in note
+
+
 def test_the_compiled_field_is_the_numpy_one(coach, s1002_broad):
     """The steady solver's field in C (CompiledCircle: the circle as a constant curve
     record of the dynamic curving's loop) equals NonlinearVehicle's, acceleration and

@@ -165,9 +165,33 @@ def curving_result(solution: Solution, *, friction=None) -> Curving:
         notes.append("wheel forces need each axle on its own body: not given")
     elif not loaded:
         notes.append(f"model '{nonlinear.name}' declares no wheel load: no Q, Y/Q or criteria")
+    notes += _steep_contact_notes(out)
     return Curving(
         solution, tuple(out), _bogie_yaw(nonlinear, solution), criteria, mu, tuple(notes)
     )
+
+
+def _steep_contact_notes(axles_out):
+    """What the single contact point's track-plane creep forces leave out on a wheel in
+    flange contact (railsym.nonlinear.forces): the lateral creep force's vertical part,
+    up to |Fy| sin(gamma), and a friction limit read at the vertical load N rather than
+    the normal one, N / cos(gamma). Y, Q and Y/Q there are uncertain by that much."""
+    notes = []
+    for axle in axles_out:
+        for wheel in axle.wheels.values():
+            if not (wheel.flange_contact and wheel.vertical_force_kn > 0):
+                continue
+            gamma = wheel.contact_angle_rad
+            vertical = abs(wheel.creep_force_kn[1]) * np.sin(gamma)
+            notes.append(
+                f"{axle.name} {wheel.side} wheel at a contact angle of {np.degrees(gamma):.3g} "
+                "deg: its creep forces are taken in the track plane, which leaves out the "
+                f"lateral creep force's vertical part (up to {vertical:.3g} kN, "
+                f"{100 * vertical / wheel.vertical_force_kn:.2g} % of Q) and reads the friction "
+                f"limit at Q rather than at the normal load ({100 / np.cos(gamma) - 100:.2g} % "
+                "more): its Y, Q and Y/Q are uncertain by as much (railsym.nonlinear.forces)"
+            )
+    return notes
 
 
 def _curvature(solution):
