@@ -19,6 +19,15 @@ the table by the hand-written lookup):
 - the creep forces of the law (generator.creep_laws) with Kalker's coefficients at the
   static load following Hertz at other loads (f11, f22 ~ N^(2/3), f23 ~ N, f33 ~ N^(4/3),
   a, b ~ N^(1/3)) where the model declares a wheel load;
+- where the contact's constant contact_plane is 1 (a flange point, railsym.nonlinear's
+  two-point contact), all of it in the contact plane, tilted by the contact angle gamma:
+  the law reads the load along the normal N / cos(gamma), the lateral creepage is the
+  slip along the plane's lateral direction (cos(gamma), s sin(gamma)) in track (y, z),
+  the spin creepage the angular velocity along the normal (the rolling spin's
+  -s sin(gamma) / r, large on a flange), and the lateral creep force acts along that
+  direction (its vertical part s sin(gamma) Fy is what Nadal's limit weighs). With 0 the
+  plane is the track's (cos = 1, sin = 0 exactly): the small contact angle of the
+  paper's linear model, which a tread point keeps;
 - the generalised forces conjugate to the pose by virtual work (Kane's method), and their
   exact derivatives with respect to pose, rates and rail by symbolic differentiation: the
   channels' dependence on Y (and on xi_l) by the chain rule through their first and second
@@ -59,6 +68,7 @@ CONSTANTS = (
     "semi_a",
     "semi_b",
     "hertz",
+    "contact_plane",
 )
 #: What a contact's evaluation gives, in order.
 OUTPUTS = (
@@ -73,6 +83,7 @@ OUTPUTS = (
     "creep_lateral",
     "creep_spin",
     "contact_angle",
+    "vertical",
     "gap",
     "gap_y",
     "gap_roll",
@@ -178,6 +189,13 @@ def contact(law, s: Symbols):
     )
     normal = let("normal", sp.Piecewise((unclipped, unclipped > 0), (0, True)))
     work = let("work", normal - (1 - c["gravitational"]) * c["static_load"])
+    # the contact plane (contact_plane = 1): its lateral unit vector (cos g, s sin g) in
+    # track (y, z), the normal's (-s sin g, cos g); 0 keeps the linear model's small
+    # contact angle (cos g = 1, sin g = 0 exactly)
+    plane = c["contact_plane"]
+    cos_g = let("cos_contact", 1 + plane * (1 / sp.sqrt(1 + t**2) - 1))
+    sin_g = let("sin_contact", plane * t / sp.sqrt(1 + t**2))
+    load = let("normal_load", normal / cos_g)  # along the normal: N / cos(gamma)
     radius = let("radius", r_ + side * roll * r1)
     lateral_position = let("lateral_position", p_ + side * roll * p1)
     theta = let("lead", sp.atan(side * t * sp.sin(yaw)))
@@ -201,34 +219,41 @@ def contact(law, s: Symbols):
         let("omega_z", rate[4] + turn + spin * sr),
     )
     # the frame's turn carries the axle centre too: Omega e_z x (X, Y, Z)
+    slip_y = let("slip_y", rate[1] + turn * x + w[2] * arm[0] - w[0] * arm[2])
+    slip_z = rate[2] + w[0] * arm[1] - w[1] * arm[0]
     creepage = (
         let(
             "creepage_longitudinal",
             (speed + rate[0] - turn * y + w[1] * arm[2] - w[2] * arm[1]) / speed,
         ),
-        let("creepage_lateral", (rate[1] + turn * x + w[2] * arm[0] - w[0] * arm[2]) / speed),
-        let("creepage_spin", c["spin_creep"] * (rate[4] + turn) * cr / speed),
+        let("creepage_lateral", (slip_y * cos_g + side * sin_g * slip_z) / speed),
+        let(
+            "creepage_spin",
+            c["spin_creep"] * ((rate[4] + turn) * cr * cos_g - side * sin_g * w[1]) / speed,
+        ),
     )
     patch = [
         let(f"at_load_{k}", e)
         for k, e in enumerate(
-            patch_at(normal, c, unit_when_unloaded=not law.differentiable_at_zero, let=let)
+            patch_at(load, c, unit_when_unloaded=not law.differentiable_at_zero, let=let)
         )
     ]
     parameters = {p.name: sp.Symbol(f"law_{p.name}", real=True) for p in law.parameters}
-    forces = law.forces(creepage, normal, patch, speed, parameters, let)
+    forces = law.forces(creepage, load, patch, speed, parameters, let)
     fx, fy, mz = (let(n, f) for n, f in zip(("fx", "fy", "mz"), forces, strict=True))
-    lateral = let("lateral", fy + work * grad_y)
+    fy_track, fz = let("fy_track", fy * cos_g), let("fz", side * sin_g * fy)
+    lateral = let("lateral", fy_track + work * grad_y)
     loads = (
         fx,
         lateral,
-        work,
-        fx * sy * arm[2] - fy * cy * arm[2] + work * grad_roll,
-        -fx * arm[1] + fy * arm[0] + mz * cr + work * grad_yaw,
+        work + fz,
+        fx * sy * arm[2] - fy_track * cy * arm[2] + fz * (cy * arm[1] - sy * arm[0])
+        + work * grad_roll,
+        -fx * arm[1] + fy_track * arm[0] + mz * cr * cos_g + work * grad_yaw,
     )
     loads = [let(f"load_{p}", e) for p, e in zip(POSE, loads, strict=True)]
-    values = (*loads, unclipped, normal, lateral, *creepage, fx, fy, mz, sp.atan(t), gap)
-    values += (grad_y, grad_roll, grad_yaw)
+    values = (*loads, unclipped, normal, lateral, *creepage, fx, fy, mz, sp.atan(t))
+    values += (normal + fz, gap, grad_y, grad_roll, grad_yaw)
     return tape, dict(zip(OUTPUTS, values, strict=True))
 
 

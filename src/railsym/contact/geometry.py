@@ -50,6 +50,10 @@ TWO_POINT_GAP_MM = 0.1
 #: With the wheelset centred the contact lies on the tread, within this radius of the tape
 #: circle (S1002's tread stays within 1 mm of it for 25 mm each side; its flange rises 28).
 TREAD_RISE_MM = 5.0
+#: Two-point contact: the jump onto the flange root is the first (from the centre) that
+#: lands at this contact angle or more (S1002 on 60E1 at 1676 mm: 18 deg after the jump
+#: at 5.5 mm; its tread-to-tread jump at 0.7 mm lands at 3.7 deg).
+FLANGE_REGION_DEG = 10.0
 #: No wheelset moves farther than this laterally before derailment.
 MAX_SHIFT_MM = 20.0
 COARSE_STEP_MM = 0.25
@@ -102,6 +106,51 @@ def contact_table(
         placed_rails=tuple(side.rail for side in sides),
     )
     return _table(y, solution, setup, two_point_gap_mm=two_point_gap_mm)
+
+
+def two_point_tables(table: ContactTable, *, flange_deg=FLANGE_REGION_DEG):
+    """(tread, flange) tables of a level-wheelset table (roll=False) on its own shift
+    grid: each wheel's lowest point within its tread and within its flange region, the
+    regions split on each wheel midway across the first contact-point jump, going out
+    from the centre, that lands at a contact angle of `flange_deg` or more (the jump from
+    the tread onto the flange root). Where a region has no tangency (its lowest point at
+    the split: the region is clear of its rail) the row is marked in valid_{side}. Both
+    points exist at every shift; the rigid contact is the lower of the two."""
+    if table.setup.get("roll"):
+        raise SetupError("two-point contact reads a level-wheelset table (roll=False)")
+    wheels, rails = table.setup["profiles"]
+    sides = _sides(wheels, rails, table.setup["track"])
+    splits = [_flange_split(table, side, flange_deg) for side in SIDES]
+    y = table.shift_mm
+    out = []
+    for region in ("tread", "flange"):
+        cut = [
+            side.within(split, np.inf) if region == "tread" else side.within(-np.inf, split)
+            for side, split in zip(sides, splits, strict=True)
+        ]
+        solution = _level(cut, y)
+        found = _table(y, solution, table.setup, two_point_gap_mm=TWO_POINT_GAP_MM)
+        for k, side in enumerate(SIDES):
+            found.values[f"valid_{side}"] = solution["valid"][k]
+            found.values[f"split_{side}_mm"] = np.full(y.shape, splits[k])
+        out.append(found)
+    return tuple(out)
+
+
+def _flange_split(table, side, flange_deg):
+    """The wheel coordinate [mm] between `side`'s tread and flange regions."""
+    outward = 1 if side == "left" else 0  # the left flange meets its rail at y > 0
+    angle = table[f"contact_angle_{side}_rad"]
+    for jump in sorted(table.jumps, key=lambda j: abs(j.shift_mm[0] + j.shift_mm[1])):
+        if jump.side != side:
+            continue
+        row = int(np.argmin(np.abs(table.shift_mm - jump.shift_mm[outward])))
+        if np.degrees(angle[row]) >= flange_deg:
+            return 0.5 * (jump.wheel_mm[0] + jump.wheel_mm[1])
+    raise SetupError(
+        f"the {side} wheel's contact reaches its flange without a jump (no two-point "
+        "contact in this table): single-point contact describes it"
+    )
 
 
 def _check_option(name, value, low, high):

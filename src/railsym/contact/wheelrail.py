@@ -57,6 +57,19 @@ class WheelOnRail:
         extent = np.ptp(self.u_range) + 2 * BAND_MARGIN_MM
         self.width = min(int(extent / WHEEL_SAMPLE_MM) + 2, self.s.size)
 
+    def within(self, low, high):
+        """This wheel with its profile cut to low <= s <= high (a two-point contact's tread
+        or flange region): its lowest point is then that region's, its contact where the
+        region has a tangency (railsym.contact.geometry.two_point_tables)."""
+        out = WheelOnRail.__new__(WheelOnRail)
+        out.__dict__.update(self.__dict__)
+        out.s_range = (max(low, self.s_range[0]), min(high, self.s_range[1]))
+        out.s = np.arange(out.s_range[0], out.s_range[1], WHEEL_SAMPLE_MM)
+        out.p = out.offset + out.s
+        out.q = self.wheel.height(out.s) - out.radius
+        out.width = min(self.width, out.s.size)
+        return out
+
     def gaps(self, y_a, phi):
         """Gaps at axle height 0 (rows: positions, columns: the wheel samples from
         start[row] on, over the rail), and start; -inf rail beyond its ends."""

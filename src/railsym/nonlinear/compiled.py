@@ -41,6 +41,7 @@ STRUCTS = {
     ),
     "Model": (
         *(("int", n) for n in ("n", "contacts", "nodes", "inputs", "record_samples")),
+        ("int", "points"),  # contact points per wheel: the geometry's and constants' blocks
         ("int", "damping_terms"),
         ("int", "stiffness_terms"),
         ("const double *", "parameters"),
@@ -50,12 +51,12 @@ STRUCTS = {
         ("const Sparse *", "input_displacement"),
         ("const Sparse *", "input_velocity"),
         ("const double *", "static_load_force"),  # b0
-        # per contact the generated code's CONSTANTS (contacts, WHEEL_RAIL_CONSTANTS)
+        # per point the generated code's CONSTANTS (points x contacts, WHEEL_RAIL_CONSTANTS)
         ("const double *", "contact_constants"),
         ("const int *", "rail_vertical"),  # each wheel's rail channels in the record
         ("const int *", "rail_lateral"),
         ("const double *", "rail_delay"),  # and how far behind the leading axle [m]
-        # geometry: (contacts, nodes, CHANNELS) values and node slopes on start + step k
+        # geometry: (points x contacts, nodes, CHANNELS) values and node slopes on start + step k
         ("const double *", "grid_start"),
         ("const double *", "grid_step"),
         ("const double *", "values"),
@@ -311,6 +312,7 @@ class CompiledVehicle:
             setattr(m, f"curve_{name}_terms", count)
         m.static_load_force = self._array(vehicle.static)
         m.contact_constants = self._array(contacts.constants)
+        m.points = contacts.points
         wheels = contacts.geometry
         m.nodes = wheels.nodes
         for name in ("start", "step"):

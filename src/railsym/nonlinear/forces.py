@@ -30,8 +30,17 @@ the axle's lateral position Y):
   (railsym.contact.creep_laws) with the normal force N, Kalker's coefficients of the
   model at the static load following Hertz at other loads (ContactPatch with
   reference_load N0: f11, f22 ~ N^(2/3), f23 ~ N, f33 ~ N^(4/3)). The creep forces lie in
-  the track plane as in the linear model: at flange contact the contact plane is steep,
-  and the vertical component of the lateral creep force there is not represented.
+  the track plane as in the linear model, right for a tread's small contact angle; at a
+  steep flange the single point's vertical component of the lateral creep force, the
+  normal load N / cos(gamma) and the rolling spin -s sin(gamma) / r are not represented.
+- two-point contact (`points` 2): each wheel carries a second contact point, the flange
+  point (railsym.nonlinear.geometry.two_point: the wheel's flange region only, the first
+  point its tread), with the same law N = N0 - k_v (g - xi_v) on its own gap, so that the
+  wheel's load is shared by the penetration of each point into the linearised Hertz
+  spring (the rail is one body under both: the model's rail layers carry their sum).
+  The flange point is resolved in its contact plane (generator/wheel_rail.py,
+  contact_plane): the load along its normal, its lateral creepage and creep force along
+  the plane, its spin with the rolling spin's share; it carries no static load.
 - generalised forces: Q = (Fx, Fy, 0, (e_roll x R a) . F, (e_z x R a) . F + Mz cos(roll))
   + N (0, dg/dY, 1, dg/droll, dg/dyaw), e_roll = (cos(yaw), sin(yaw), 0), by virtual
   work with the partial velocities of v (Kane's method).
@@ -80,6 +89,7 @@ class ContactState:
     creepage: np.ndarray  # (3, ..., contacts): xi_x, xi_y, spin [1, 1, 1/m]
     creep: np.ndarray  # (3, ..., contacts): Fx, Fy [N], Mz [N m]
     contact_angle: np.ndarray  # [rad]
+    vertical: np.ndarray  # the vertical force of the rail on the wheel [N] (Q)
 
     @classmethod
     def of(cls, out):
@@ -97,6 +107,7 @@ class ContactState:
             creepage=np.stack([at(f"creepage_{k}") for k in ("longitudinal", "lateral", "spin")]),
             creep=np.stack([at(f"creep_{k}") for k in ("longitudinal", "lateral", "spin")]),
             contact_angle=at("contact_angle"),
+            vertical=at("vertical"),
         )
 
 
@@ -124,7 +135,11 @@ def semi_axes(longitudinal, lateral, *, youngs_modulus=YOUNGS_MODULUS, poisson_r
 
 
 class Contacts:
-    """The contacts of one vehicle: their constants, flags and geometry, and the law."""
+    """The contacts of one vehicle: their constants, flags and geometry, and the law.
+    With a geometry of two points per wheel (geometry.two_point: contacts then tread
+    points), the flange points get the tread's constants, in their contact plane and
+    with no static load of their own; evaluate and jacobian still answer per wheel (the
+    points' loads summed), `points` per point."""
 
     def __init__(self, constants, flags, geometry, law):
         c = np.asarray(constants, dtype=float)
@@ -135,13 +150,14 @@ class Contacts:
         self.static_load = c[:, 4]
         self.track_stiffness, self.track_damping = c[:, 5], c[:, 6]
         self.geometry, self.law = geometry, law
+        self.points = geometry.values.shape[0] // len(self.side)
         self.patch = _patch(c)
         self.constants = self._stacked()
         self.parameters = law.vector()
         self._evaluate, self._jacobian = wheel_rail().CONTACT[law.name]
 
     def _stacked(self):
-        """Per contact the generated code's CONSTANTS, (contacts, k)."""
+        """Per contact point the generated code's CONSTANTS, (points x contacts, k)."""
         p = self.patch
         columns = {
             "side": self.side,
@@ -158,38 +174,90 @@ class Contacts:
             "semi_a": p.semi_axis_rolling,
             "semi_b": p.semi_axis_lateral,
             "hertz": np.full(self.side.shape, float(p.reference_load is not None)),
+            "contact_plane": np.zeros(self.side.shape),
         }
-        return np.stack([columns[name] for name in wheel_rail().CONSTANTS], axis=1)
+        tread = np.stack([columns[name] for name in wheel_rail().CONSTANTS], axis=1)
+        if self.points == 1:
+            return tread
+        flange = tread.copy()
+        names = wheel_rail().CONSTANTS
+        flange[:, names.index("contact_plane")] = 1.0
+        # its whole normal force does work (no static share to take out)
+        flange[:, names.index("gravitational")] = 1.0
+        return np.concatenate([tread, flange])
 
     def _arguments(self, pose, rates, speed, rail):
-        """The generated code's arguments; `rail` a tuple of up to RAIL channels (the
-        irregularity's four, then the turn rate), the ones left out zero."""
+        """The generated code's arguments for every point; `rail` a tuple of up to RAIL
+        channels (the irregularity's four, then the turn rate), the ones left out zero."""
         channels = np.zeros(pose.shape[:-1] + (RAIL,))
         for k, channel in enumerate(rail or ()):
             channels[..., k] = channel
-        rail = channels
-        value, first, second = self.geometry.evaluate(pose[..., 1] - rail[..., 2])
-        return (pose, rates, rail, value, first, second, self.constants, speed, self.parameters)
+        if self.points > 1:
+            pose, rates, channels = (
+                np.concatenate([a] * self.points, axis=-2) for a in (pose, rates, channels)
+            )
+        value, first, second = self.geometry.evaluate(pose[..., 1] - channels[..., 2])
+        return (pose, rates, channels, value, first, second, self.constants, speed, self.parameters)
 
-    def evaluate(self, pose, rates, speed, rail=None):
-        """ContactState at poses and rates (..., contacts, 5), with each wheel's rail
-        channels (vertical, its rate, lateral, its rate, the frame's turn rate; each
-        (..., contacts)) or None (the nominal straight track)."""
+    def evaluate_points(self, pose, rates, speed, rail=None):
+        """ContactState of every point (..., points x contacts): the tread points first."""
         return ContactState.of(self._evaluate(*self._arguments(pose, rates, speed, rail)))
 
+    def evaluate(self, pose, rates, speed, rail=None):
+        """ContactState of every wheel at poses and rates (..., contacts, 5), with each
+        wheel's rail channels (vertical, its rate, lateral, its rate, the frame's turn
+        rate; each (..., contacts)) or None (the nominal straight track)."""
+        return self.per_wheel(self.evaluate_points(pose, rates, speed, rail))
+
+    def per_wheel(self, state):
+        """A wheel's ContactState from its points': forces summed, its normal the points'
+        vertical forces, unclipped the largest (the wheel lifts when every point does);
+        the creepages and the contact angle of its more loaded point."""
+        if self.points == 1:
+            return state
+        count = len(self.side)
+
+        def split(a):
+            return np.stack([a[..., k * count : (k + 1) * count] for k in range(self.points)])
+
+        normal = split(state.vertical)
+        heavier = np.argmax(normal, axis=0)
+
+        def pick(a):
+            return np.take_along_axis(split(a), heavier[None], axis=0)[0]
+
+        load = np.moveaxis(split(np.moveaxis(state.load, -1, 0)).sum(axis=0), 0, -1)
+        return ContactState(
+            load=load,
+            normal=normal.sum(axis=0),
+            normal_unclipped=split(state.normal_unclipped).max(axis=0),
+            lateral=split(state.lateral).sum(axis=0),
+            creepage=np.stack([pick(a) for a in state.creepage]),
+            creep=np.stack([split(a).sum(axis=0) for a in state.creep]),
+            contact_angle=pick(state.contact_angle),
+            vertical=normal.sum(axis=0),
+        )
+
     def gap(self, pose):
-        """(g, (dg/dY, dg/droll, dg/dyaw)) of every wheel over its nominal rail at poses
-        (..., contacts, 5): the gap the normal force N = N0 - k_v g reads at rest."""
+        """(g, (dg/dY, dg/droll, dg/dyaw)) of every wheel's tread point over its nominal
+        rail at poses (..., contacts, 5): the gap the normal force N = N0 - k_v g reads
+        at rest."""
         out = self._evaluate(*self._arguments(pose, np.zeros_like(pose), 1.0, None))
+        out = out[..., : len(self.side), :]
         column = {name: k for k, name in enumerate(wheel_rail().OUTPUTS)}
         gap, *grad = (out[..., column[n]] for n in ("gap", "gap_y", "gap_roll", "gap_yaw"))
         return gap, tuple(grad)
 
     def jacobian(self, pose, rates, speed, rail=None, *, with_rail=False):
         """d load / d (pose, rates): (..., contacts, 5, 10), exact (generated; every
-        contact depends on its own pose, rates and rail only); with_rail, by the rail's
-        channels too (..., contacts, 5, INPUTS)."""
+        contact depends on its own pose, rates and rail only; a wheel's points summed);
+        with_rail, by the rail's channels too (..., contacts, 5, INPUTS)."""
         _, jacobian = self._jacobian(*self._arguments(pose, rates, speed, rail))
+        if self.points > 1:
+            count = len(self.side)
+            jacobian = sum(
+                jacobian[..., k * count : (k + 1) * count, :, :] for k in range(self.points)
+            )
         return jacobian if with_rail else jacobian[..., : 2 * POSE]
 
 

@@ -243,9 +243,36 @@ def knife_edge(constants, sides) -> WheelGeometry:
     )
 
 
-def from_table(table, sides) -> WheelGeometry:
+def two_point(table, sides) -> WheelGeometry:
+    """The channels of two points per wheel, the tread points of every contact and then
+    their flange points (railsym.contact.geometry.two_point_tables: each the lowest point
+    of its region of the wheel), both heights H from the tread's at Y = 0, so that a
+    point's gap over its rail says how far it is from touching when the other carries
+    the wheel (the rigid contact is the higher H)."""
+    from ..contact.geometry import two_point_tables
+
+    tread, flange = two_point_tables(table)
+    first = from_table(tread, sides)
+    centre = int(np.argmin(np.abs(tread.shift_mm)))
+    reference = {
+        side: (tread[f"contact_z_{side}_mm"] + tread[f"rolling_radius_{side}_mm"])[centre] * 1e-3
+        for side in ("left", "right")
+    }
+    second = from_table(flange, sides, reference=reference)
+    return replace(
+        first,
+        start=np.r_[first.start, second.start],
+        step=np.r_[first.step, second.step],
+        values=np.concatenate([first.values, second.values]),
+        slopes=np.concatenate([first.slopes, second.slopes]),
+        source=f"{first.source}, two points per wheel (tread and flange regions)",
+    )
+
+
+def from_table(table, sides, *, reference=None) -> WheelGeometry:
     """The channels of a level-wheelset contact table (roll=False) for contacts on the
-    given sides (+1 left, -1 right); every contact reads the same pair of profiles."""
+    given sides (+1 left, -1 right); every contact reads the same pair of profiles.
+    `reference` {side: axle height [m]} H is measured from (default: its own at Y = 0)."""
     if table.setup.get("roll", False):
         raise ParameterError(
             "the nonlinear contact reads a level-wheelset table (roll=False): the wheelset's "
@@ -255,7 +282,10 @@ def from_table(table, sides) -> WheelGeometry:
     step = np.diff(y)
     if np.ptp(step) > 1e-9 * step.mean():
         raise ParameterError("the contact table's shift grid must be uniform")
-    per_side = {s: _side_channels(table, "left" if s > 0 else "right", s) for s in (1, -1)}
+    per_side = {}
+    for s in (1, -1):
+        side = "left" if s > 0 else "right"
+        per_side[s] = _side_channels(table, side, s, None if reference is None else reference[side])
     values = np.array([per_side[s][0] for s in sides])
     slopes = np.array([per_side[s][1] for s in sides])
     count = len(sides)
@@ -278,8 +308,9 @@ def _limited(table, key):
     return table[key] * scale, spline.derivative()(y) * scale * 1e3
 
 
-def _side_channels(table, side, s):
-    """(values, slopes), each (rows, channels), of one side (module docstring)."""
+def _side_channels(table, side, s, reference=None):
+    """(values, slopes), each (rows, channels), of one side (module docstring); H from
+    `reference` [m] (None: its own value at Y = 0)."""
     y = table.shift_mm * 1e-3
     z, dz = _limited(table, f"contact_z_{side}_mm")
     r, dr = _limited(table, f"rolling_radius_{side}_mm")
@@ -295,7 +326,7 @@ def _side_channels(table, side, s):
     moved = r + (1 + t * t - w * r) * c
     a1, da1 = p - r * t, dp - dr * t - r * dt
     exact = {
-        "H": (z + r - (z + r)[centre], dz + dr),
+        "H": (z + r - ((z + r)[centre] if reference is None else reference), dz + dr),
         "A1": (a1, da1),
         "B2": (t * a1, dt * a1 + t * da1),
         "R": (r, dr),

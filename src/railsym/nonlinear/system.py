@@ -113,6 +113,7 @@ class Contact:
     friction: float | None
     surface: str | None
     smoothing: float
+    two_point: bool = False
 
     def on(self, vehicle, *, table=None):
         """The NonlinearVehicle of `vehicle` (railsym.Vehicle) with this contact; `table`
@@ -127,6 +128,7 @@ class Contact:
             friction=self.friction,
             surface=self.surface,
             contact_smoothing=self.smoothing,
+            two_point=self.two_point,
         )
 
     def with_quantity(self, name, value):
@@ -157,7 +159,11 @@ class Contact:
                 contact += f", flange-back {p.flange_back_mm:g} mm"
         if self.profiles is None:  # a cone has no table to smooth
             return f"{contact}; {law} creep"
-        return f"{contact}; {law} creep; contact table smoothed over {self.smoothing * 1e3:g} mm"
+        points = "; two-point contact (tread and flange)" if self.two_point else ""
+        return (
+            f"{contact}; {law} creep; contact table smoothed over {self.smoothing * 1e3:g} mm"
+            f"{points}"
+        )
 
 
 class NonlinearVehicle:
@@ -165,7 +171,8 @@ class NonlinearVehicle:
     contact table (railsym.contact.contact_table) or None for the linear model's cone on a
     knife-edge rail; `creep` a law name or object; `friction` its mu; `contact_smoothing`
     [m] the width over which the table's channels are smoothed (geometry.smoothed; 0:
-    the table as computed)."""
+    the table as computed); `two_point`, a tread and a flange point on every wheel
+    (geometry.two_point, railsym.nonlinear.forces) instead of the rigid table's one."""
 
     def __init__(
         self,
@@ -176,20 +183,26 @@ class NonlinearVehicle:
         friction=None,
         surface=None,
         contact_smoothing=0.0,
+        two_point=False,
     ):
         if not vehicle.meta.contacts:
             raise ParameterError(f"model '{vehicle.name}' has no wheel-rail contacts")
+        if two_point and table is None:
+            raise ParameterError(
+                "two-point contact needs wheel and rail profiles (the linear model's cone has "
+                "no flange)"
+            )
         if table is not None:
             vehicle = linear_model(vehicle, table)
         self.linear, self.table = vehicle, table
         self.parts = parts = Parts.of(vehicle)
         sides = parts.flags["side"]
         shape = parts.constants[:, [1, 2, 3]]
-        wheels = (
-            geometry.from_table(table, sides)
-            if table is not None
-            else (geometry.knife_edge(shape, sides))
-        )
+        if table is None:
+            wheels = geometry.knife_edge(shape, sides)
+        else:
+            wheels = (geometry.two_point if two_point else geometry.from_table)(table, sides)
+        self.two_point = bool(two_point)
         self.contact_smoothing = float(contact_smoothing)
         wheels = geometry.smoothed(wheels, self.contact_smoothing)
         law = law_of(creep, friction, surface)
