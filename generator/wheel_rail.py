@@ -19,15 +19,6 @@ the table by the hand-written lookup):
 - the creep forces of the law (generator.creep_laws) with Kalker's coefficients at the
   static load following Hertz at other loads (f11, f22 ~ N^(2/3), f23 ~ N, f33 ~ N^(4/3),
   a, b ~ N^(1/3)) where the model declares a wheel load;
-- where the contact's constant contact_plane is 1 (a flange point, railsym.nonlinear's
-  two-point contact), all of it in the contact plane, tilted by the contact angle gamma:
-  the law reads the load along the normal N / cos(gamma), the lateral creepage is the
-  slip along the plane's lateral direction (cos(gamma), s sin(gamma)) in track (y, z),
-  the spin creepage the angular velocity along the normal (the rolling spin's
-  -s sin(gamma) / r, large on a flange), and the lateral creep force acts along that
-  direction (its vertical part s sin(gamma) Fy is what Nadal's limit weighs). With 0 the
-  plane is the track's (cos = 1, sin = 0 exactly): the small contact angle of the
-  paper's linear model, which a tread point keeps;
 - the generalised forces conjugate to the pose by virtual work (Kane's method), and their
   exact derivatives with respect to pose, rates and rail by symbolic differentiation: the
   channels' dependence on Y (and on xi_l) by the chain rule through their first and second
@@ -68,8 +59,10 @@ CONSTANTS = (
     "semi_a",
     "semi_b",
     "hertz",
-    "contact_plane",
 )
+#: A two-point contact's constants: a contact's, then each point's linearised Hertz
+#: stiffness [N/m] along its normal (railsym.nonlinear.forces).
+TWO_POINT_CONSTANTS = (*CONSTANTS, "hertz_stiffness_tread", "hertz_stiffness_flange")
 #: What a contact's evaluation gives, in order.
 OUTPUTS = (
     *(f"load_{p}" for p in POSE),
@@ -83,11 +76,20 @@ OUTPUTS = (
     "creep_lateral",
     "creep_spin",
     "contact_angle",
-    "vertical",
     "gap",
     "gap_y",
     "gap_roll",
     "gap_yaw",
+)
+#: Each point's outputs in a two-point contact (after the wheel's summed loads and its
+#: unclipped normal force, the largest of its points': the wheel lifts when both do).
+POINT_OUTPUTS = (*OUTPUTS[len(POSE) :], "vertical")
+#: What a two-point contact's evaluation gives: the wheel's loads, its unclipped normal
+#: force, then the tread point's outputs and the flange point's.
+TWO_POINT_OUTPUTS = (
+    *OUTPUTS[: len(POSE) + 1],
+    *(f"tread_{n}" for n in POINT_OUTPUTS),
+    *(f"flange_{n}" for n in POINT_OUTPUTS),
 )
 #: What the creep law alone takes and gives (railsym.contact.creep_laws).
 CREEP_INPUTS = ("longitudinal", "lateral", "spin", "normal_force")
@@ -110,9 +112,14 @@ class Symbols:
     second: list
     constant: dict
     speed: sp.Symbol
+    flange: tuple = ()  # a two-point contact's flange channels: (value, first, second)
 
     @classmethod
-    def make(cls):
+    def make(cls, *, two_point=False):
+        names = TWO_POINT_CONSTANTS if two_point else CONSTANTS
+        flange = ()
+        if two_point:
+            flange = tuple(_symbols(CHANNELS, p) for p in ("f_", "f_d1_", "f_d2_"))
         return cls(
             pose=_symbols(POSE),
             rate=_symbols(POSE, "d"),
@@ -120,14 +127,24 @@ class Symbols:
             value=_symbols(CHANNELS),
             first=_symbols(CHANNELS, "d1_"),
             second=_symbols(CHANNELS, "d2_"),
-            constant=dict(zip(CONSTANTS, _symbols(CONSTANTS, "c_"), strict=True)),
+            constant=dict(zip(names, _symbols(names, "c_"), strict=True)),
             speed=sp.Symbol("V", positive=True),
+            flange=flange,
         )
+
+    @property
+    def channel_sets(self):
+        """(value, first, second) of each point: the tread's, then the flange's if any."""
+        return ((self.value, self.first, self.second), *((self.flange,) if self.flange else ()))
 
     def along_shift(self, expr):
         """d expr / dy of an expression of the channels' values (y the shift on the rail)."""
         return sum(
-            (sp.diff(expr, v) * d1 for v, d1 in zip(self.value, self.first, strict=True)),
+            (
+                sp.diff(expr, v) * d1
+                for value, first, _ in self.channel_sets
+                for v, d1 in zip(value, first, strict=True)
+            ),
             sp.Integer(0),
         )
 
@@ -142,7 +159,7 @@ class Symbols:
         by xi_l."""
         shift, rail = self.pose[1], self.rail[2]
         seeds = {}
-        for v, d1, d2 in zip(self.value, self.first, self.second, strict=True):
+        for v, d1, d2 in (x for c in self.channel_sets for x in zip(*c, strict=True)):
             seeds[v] = {shift: d1, rail: -d1}
             seeds[d1] = {shift: d2, rail: -d2}
         return Tape(self.inputs, seeds)
@@ -168,11 +185,69 @@ def contact(law, s: Symbols):
     """(tape, {output: symbol}) of one contact under `law` (module docstring)."""
     tape = s.tape()
     let = tape.let
+    c = s.constant
+    point = _gap(s, s.value, let)
+    normal = let("normal", sp.Piecewise((point.unclipped, point.unclipped > 0), (0, True)))
+    work = let("work", normal - (1 - c["gravitational"]) * c["static_load"])
+    loads, values = _resolved(law, s, s.value, point, normal, work, let)
+    values = (*loads, *values[:-1])  # a single point's vertical force is its normal one
+    return tape, dict(zip(OUTPUTS, values, strict=True))
+
+
+def two_point_contact(law, s: Symbols):
+    """(tape, {output: symbol}) of a wheel on two points, its tread (in the track plane,
+    as `contact`) and its flange (in its contact plane), the load shared by the
+    penetration of each into its Hertz spring over the rail layers they share
+    (railsym.nonlinear.forces states it in words)."""
+    tape = s.tape()
+    let = tape.let
+    c = s.constant
+    tread = _gap(s, s.value, _tagged(let, "t_"))
+    flange = _gap(s, s.flange[0], _tagged(let, "f_"))
+    normals = _shared(s, tread, flange, let)
+    loads, values = [], []
+    for points, (tag, channels, point, normal) in enumerate(
+        (("t_", s.value, tread, normals[0]), ("f_", s.flange[0], flange, normals[1]))
+    ):
+        named = _tagged(let, tag)
+        static = (1 - c["gravitational"]) * c["static_load"] if points == 0 else 0
+        work = named("work", normal - static)
+        point_loads, point_values = _resolved(
+            law, s, channels, point, normal, work, named, plane=points == 1
+        )
+        loads.append(point_loads)
+        values.append(point_values)
+    total = [let(f"load_{p}", a + b) for p, a, b in zip(POSE, *loads, strict=True)]
+    lifted = let(
+        "normal_unclipped",
+        sp.Piecewise(
+            (tread.unclipped, tread.unclipped > flange.unclipped), (flange.unclipped, True)
+        ),
+    )
+    out = (*total, lifted, *values[0], *values[1])
+    return tape, dict(zip(TWO_POINT_OUTPUTS, out, strict=True))
+
+
+def _tagged(let, tag):
+    """`let` with every name prefixed by `tag` (a second point's steps)."""
+    return (lambda name, expr: let(f"{tag}{name}", expr)) if tag else let
+
+
+@dataclass
+class _Point:
+    gap: sp.Symbol
+    grad_y: sp.Symbol
+    grad_roll: sp.Symbol
+    grad_yaw: sp.Symbol
+    unclipped: sp.Symbol
+
+
+def _gap(s: Symbols, channels, let) -> _Point:
+    """One point's gap over its rail, its gradient and the track spring's force on it."""
     x, y, z, roll, yaw = s.pose
-    rate = s.rate
-    h, a1, a2, b2, r_, r1, p_, p1, t = s.value
-    c, side, speed = s.constant, s.constant["side"], s.speed
-    zv, zv_rate, _, yl_rate, turn = s.rail
+    rate, c, side = s.rate, s.constant, s.constant["side"]
+    h, a1, a2, b2 = channels[:4]
+    zv, zv_rate, _, yl_rate, _ = s.rail
     height = z - h + side * roll * a1 + roll**2 * a2 / 2 + yaw**2 * b2 / 2
     gap = let("gap", height)
     # its gradient as expressions (the tape then differentiates them once more, through
@@ -187,30 +262,64 @@ def contact(law, s: Symbols):
         - c["track_stiffness"] * (gap - zv)
         - c["track_damping"] * (gap_rate - zv_rate),
     )
-    normal = let("normal", sp.Piecewise((unclipped, unclipped > 0), (0, True)))
-    work = let("work", normal - (1 - c["gravitational"]) * c["static_load"])
-    # the contact plane (contact_plane = 1): its lateral unit vector (cos g, s sin g) in
-    # track (y, z), the normal's (-s sin g, cos g); 0 keeps the linear model's small
-    # contact angle (cos g = 1, sin g = 0 exactly)
-    plane = c["contact_plane"]
-    cos_g = let("cos_contact", 1 + plane * (1 / sp.sqrt(1 + t**2) - 1))
-    sin_g = let("sin_contact", plane * t / sp.sqrt(1 + t**2))
-    load = let("normal_load", normal / cos_g)  # along the normal: N / cos(gamma)
+    return _Point(gap, grad_y, grad_roll, grad_yaw, unclipped)
+
+
+def _shared(s: Symbols, tread: _Point, flange: _Point, let):
+    """The vertical forces (N_t, N_f) of two points over one rail. Each point's approach
+    u = N_unclipped / k_v (the single point's law N = k_v u, k_v the track's springs in
+    series, the Hertz spring among them); below the Hertz springs the rail layers
+    deflect w = (N_t + N_f) / k_r together, 1 / k_r = 1 / k_v - 1 / k_t (k_t the tread's
+    Hertz stiffness), and a loaded point carries N_i = k_i (u_i - w): k_t, and for the
+    flange its Hertz stiffness along its normal seen vertically, k_f cos^2(gamma). Both
+    loaded: w = (k_t u_t + k_f u_f) / (k_r + k_t + k_f); one alone: the single point's
+    law (the tread's exactly N_unclipped). Clipped at 0 (no tension)."""
+    c = s.constant
+    k_v = c["track_stiffness"]
+    k_t = c["hertz_stiffness_tread"]
+    k_f = let("f_hertz_vertical", c["hertz_stiffness_flange"] / (1 + s.flange[0][8] ** 2))
+    rest = let("rail_layers_stiffness", 1 / (1 / k_v - 1 / k_t))
+    u_t, u_f = let("t_approach", tread.unclipped / k_v), let("f_approach", flange.unclipped / k_v)
+    w = let("rail_deflection", (k_t * u_t + k_f * u_f) / (rest + k_t + k_f))
+    both_t, both_f = let("t_shared", k_t * (u_t - w)), let("f_shared", k_f * (u_f - w))
+    alone_f = let("f_alone", u_f / (1 / rest + 1 / k_f))
+    raw_t = let("t_raw", sp.Piecewise((both_t, both_f > 0), (tread.unclipped, True)))
+    raw_f = let("f_raw", sp.Piecewise((both_f, both_t > 0), (alone_f, True)))
+    return (
+        let("t_normal", sp.Piecewise((raw_t, raw_t > 0), (0, True))),
+        let("f_normal", sp.Piecewise((raw_f, raw_f > 0), (0, True))),
+    )
+
+
+def _resolved(law, s: Symbols, channels, point: _Point, normal, work, let, *, plane=False):
+    """(loads, the point's outputs POINT_OUTPUTS after the loads) of one point carrying the
+    vertical force `normal` (its work `work`): creepages, creep forces and generalised
+    forces. `plane`: in its contact plane (module docstring), else in the track's."""
+    x, y, z, roll, yaw = s.pose
+    rate = s.rate
+    _, _, _, _, r_, r1, p_, p1, t = channels
+    c, side, speed = s.constant, s.constant["side"], s.speed
+    turn = s.rail[4]
+    load = normal
+    if plane:  # the plane's lateral unit vector (cos g, s sin g) in track (y, z)
+        cos_g = let("cos_contact", 1 / sp.sqrt(1 + t**2))
+        sin_g = let("sin_contact", t / sp.sqrt(1 + t**2))
+        load = let("normal_load", normal / cos_g)  # along the normal
     radius = let("radius", r_ + side * roll * r1)
     lateral_position = let("lateral_position", p_ + side * roll * p1)
     theta = let("lead", sp.atan(side * t * sp.sin(yaw)))
     cr, sr = let("cos_roll", sp.cos(roll)), let("sin_roll", sp.sin(roll))
     cy, sy = let("cos_yaw", sp.cos(yaw)), let("sin_yaw", sp.sin(yaw))
-    point = (
+    at = (
         let("point_x", radius * sp.sin(theta)),
         side * lateral_position,
         let("point_z", -radius * sp.cos(theta)),
     )
-    rolled_y = let("rolled_y", point[1] * cr - point[2] * sr)
+    rolled_y = let("rolled_y", at[1] * cr - at[2] * sr)
     arm = (
-        let("arm_x", point[0] * cy - rolled_y * sy),
-        let("arm_y", point[0] * sy + rolled_y * cy),
-        let("arm_z", point[1] * sr + point[2] * cr),
+        let("arm_x", at[0] * cy - rolled_y * sy),
+        let("arm_y", at[0] * sy + rolled_y * cy),
+        let("arm_z", at[1] * sr + at[2] * cr),
     )
     spin = speed / c["rolling_radius"]
     w = (
@@ -219,18 +328,16 @@ def contact(law, s: Symbols):
         let("omega_z", rate[4] + turn + spin * sr),
     )
     # the frame's turn carries the axle centre too: Omega e_z x (X, Y, Z)
-    slip_y = let("slip_y", rate[1] + turn * x + w[2] * arm[0] - w[0] * arm[2])
-    slip_z = rate[2] + w[0] * arm[1] - w[1] * arm[0]
+    slip_x = speed + rate[0] - turn * y + w[1] * arm[2] - w[2] * arm[1]
+    slip_y = rate[1] + turn * x + w[2] * arm[0] - w[0] * arm[2]
+    spin_rate = (rate[4] + turn) * cr
+    if plane:  # along the plane, and the angular velocity along its normal
+        slip_y = slip_y * cos_g + side * sin_g * (rate[2] + w[0] * arm[1] - w[1] * arm[0])
+        spin_rate = spin_rate * cos_g - side * sin_g * w[1]
     creepage = (
-        let(
-            "creepage_longitudinal",
-            (speed + rate[0] - turn * y + w[1] * arm[2] - w[2] * arm[1]) / speed,
-        ),
-        let("creepage_lateral", (slip_y * cos_g + side * sin_g * slip_z) / speed),
-        let(
-            "creepage_spin",
-            c["spin_creep"] * ((rate[4] + turn) * cr * cos_g - side * sin_g * w[1]) / speed,
-        ),
+        let("creepage_longitudinal", slip_x / speed),
+        let("creepage_lateral", slip_y / speed),
+        let("creepage_spin", c["spin_creep"] * spin_rate / speed),
     )
     patch = [
         let(f"at_load_{k}", e)
@@ -241,20 +348,25 @@ def contact(law, s: Symbols):
     parameters = {p.name: sp.Symbol(f"law_{p.name}", real=True) for p in law.parameters}
     forces = law.forces(creepage, load, patch, speed, parameters, let)
     fx, fy, mz = (let(n, f) for n, f in zip(("fx", "fy", "mz"), forces, strict=True))
-    fy_track, fz = let("fy_track", fy * cos_g), let("fz", side * sin_g * fy)
-    lateral = let("lateral", fy_track + work * grad_y)
+    fy_track, fz, mz_yaw = fy, 0, mz * cr
+    if plane:
+        fy_track, fz = let("fy_track", fy * cos_g), let("fz", side * sin_g * fy)
+        mz_yaw = mz_yaw * cos_g
+    lateral = let("lateral", fy_track + work * point.grad_y)
     loads = (
         fx,
         lateral,
         work + fz,
-        fx * sy * arm[2] - fy_track * cy * arm[2] + fz * (cy * arm[1] - sy * arm[0])
-        + work * grad_roll,
-        -fx * arm[1] + fy_track * arm[0] + mz * cr * cos_g + work * grad_yaw,
+        fx * sy * arm[2]
+        - fy_track * cy * arm[2]
+        + fz * (cy * arm[1] - sy * arm[0])
+        + work * point.grad_roll,
+        -fx * arm[1] + fy_track * arm[0] + mz_yaw + work * point.grad_yaw,
     )
     loads = [let(f"load_{p}", e) for p, e in zip(POSE, loads, strict=True)]
-    values = (*loads, unclipped, normal, lateral, *creepage, fx, fy, mz, sp.atan(t))
-    values += (normal + fz, gap, grad_y, grad_roll, grad_yaw)
-    return tape, dict(zip(OUTPUTS, values, strict=True))
+    values = (point.unclipped, normal, lateral, *creepage, fx, fy, mz, sp.atan(t))
+    values += (point.gap, point.grad_y, point.grad_roll, point.grad_yaw, normal + fz)
+    return loads, values
 
 
 def contact_jacobian(tape, outputs, s: Symbols):

@@ -46,14 +46,17 @@ def identifier(law_name):
     return law_name.replace("-", "_")
 
 
-def _sources(python):
-    """{symbol name: where the function reads it} for every input a contact function has."""
+def _sources(python, *, two_point=False):
+    """{symbol name: where the function reads it} for every input a contact function has
+    (a two-point contact's flange channels after the tread's in value, first, second)."""
     at = (lambda array, k: f"{array}[..., {k}]") if python else (lambda a, k: f"{a}[{k}]")
     constant = (lambda k: f"constants[:, {k}]") if python else (lambda k: f"constants[{k}]")
-    s = wr.Symbols.make()
+    s = wr.Symbols.make(two_point=two_point)
+    flange = s.flange or ([], [], [])
     out = {}
-    for array, symbols in (("pose", s.pose), ("rate", s.rate), ("rail", s.rail), ("value", s.value),
-                           ("first", s.first), ("second", s.second)):  # fmt: skip
+    for array, symbols in (("pose", s.pose), ("rate", s.rate), ("rail", s.rail),
+                           ("value", s.value + flange[0]), ("first", s.first + flange[1]),
+                           ("second", s.second + flange[2])):  # fmt: skip
         out |= {str(x): at(array, k) for k, x in enumerate(symbols)}
     out |= {str(x): constant(k) for k, x in enumerate(s.constant.values())}
     out[str(s.speed)] = "speed"
@@ -83,13 +86,14 @@ def _statements(steps, printer, python, indent):
     ]
 
 
-def _contact(law, printer, python):
-    """The printed parts of one law's contact functions: the steps for the outputs alone,
-    the further steps for the Jacobian, and the results."""
-    s = wr.Symbols.make()
-    tape, outputs = wr.contact(law, s)
+def _contact(law, printer, python, *, two_point=False):
+    """The printed parts of one law's contact functions (of a wheel on two points with
+    `two_point`): the steps for the outputs alone, the further steps for the Jacobian,
+    and the results."""
+    s = wr.Symbols.make(two_point=two_point)
+    tape, outputs = (wr.two_point_contact if two_point else wr.contact)(law, s)
     jacobian = wr.contact_jacobian(tape, outputs, s)
-    values = [outputs[k] for k in wr.OUTPUTS]
+    values = [outputs[k] for k in (wr.TWO_POINT_OUTPUTS if two_point else wr.OUTPUTS)]
     value_steps = tape.needed(values)
     both = tape.needed(values + [e for *_, e in jacobian])
     computed = {sym for sym, _ in value_steps}
@@ -99,10 +103,11 @@ def _contact(law, printer, python):
     rhs = [outputs[k] for k in (*wr.OUTPUTS[: len(wr.POSE)], "normal_unclipped")]
     rhs_steps = tape.needed(rhs)
     indent = 8 if python else 4
-    sources = _sources(python)
+    sources = _sources(python, two_point=two_point)
     return dict(
-        name=identifier(law.name),
+        name=("two_point_" if two_point else "") + identifier(law.name),
         law=law,
+        two_point=two_point,
         reads=_reads(value_steps, values, sources, law),
         jacobian_reads=_reads(both, values + [e for *_, e in jacobian], sources, law),
         value_steps=_statements(value_steps, printer, python, indent),
@@ -160,6 +165,8 @@ def render(digest: str, inputs, laws=None) -> dict:
         channels=wr.CHANNELS,
         constants=wr.CONSTANTS,
         outputs=wr.OUTPUTS,
+        two_point_constants=wr.TWO_POINT_CONSTANTS,
+        two_point_outputs=wr.TWO_POINT_OUTPUTS,
         creep_inputs=wr.CREEP_INPUTS,
         patch=wr.PATCH,
         laws=laws,
@@ -173,6 +180,7 @@ def render(digest: str, inputs, laws=None) -> dict:
         (".c", _CPrinter(SETTINGS), False),
     ):
         contacts = [_contact(law, printer, python) for law in laws]
+        contacts += [_contact(law, printer, python, two_point=True) for law in laws]
         creeps = [_creep(law, printer, python) for law in laws]
         template = env.get_template(f"wheel_rail{suffix}.j2")
         out[suffix] = template.render(

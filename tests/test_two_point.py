@@ -90,21 +90,67 @@ def test_with_the_flange_clear_two_points_are_the_single_point():
 
 def test_at_the_jump_both_points_carry_load():
     """At the shift of the jump onto the flange root both points of the left wheels touch
-    (their heights within 0.01 mm): both carry load, and the wheel's load is their sum."""
+    (their heights within 0.01 mm): with every wheelset there both carry load, the right
+    wheels' flanges none; the wheel's vertical and lateral forces are the points' sums."""
     v = vehicle("icf37")
     two = NonlinearVehicle(v, table=table(), creep="polach", friction=0.4, two_point=True)
-    x = _state(v, 0.0055, 3)
-    _, pose, jacobian, _ = two.state(x, 30.0)
-    rates = np.einsum("can,n->ca", jacobian, x[v.n :])
-    points = two.contacts.evaluate_points(pose, rates, np.array([30.0]))
-    wheels = two.contacts.evaluate(pose, rates, np.array([30.0]))
-    count = len(two.contacts.side)
+    x = _state(v, 0.0055, 3)  # the axles at rest height: 0.44 mm into both points
+    wheels, *_ = two.state(x, 30.0)
+    tread, flange = wheels.points
     left = two.contacts.side > 0
-    tread, flange = points.normal[:count], points.normal[count:]
-    assert np.all(tread[left] > 1e4) and np.all(flange[left] > 1e4)
-    assert np.all(flange[~left] == 0.0)
-    assert np.allclose(wheels.normal, points.vertical[:count] + points.vertical[count:])
-    assert np.allclose(wheels.load, points.load[:count] + points.load[count:])
+    assert np.all(tread.normal[left] > 1e3) and np.all(flange.normal[left] > 1e3)
+    assert np.all(flange.normal[~left] == 0.0)
+    assert np.allclose(wheels.normal, tread.normal + flange.normal)
+    assert np.allclose(wheels.lateral, tread.lateral + flange.lateral)
+
+
+def test_the_load_is_shared_through_the_hertz_springs_over_the_rail_layers():
+    """Two points of one wheel at the same approach u (both just touching): the rail
+    layers (1/k_r = 1/k_v - 1/k_t) deflect w = (k_t + k_f') u / (k_r + k_t + k_f') under
+    them, each carries k_i (u - w), k_f' = k_f cos^2(gamma_f) the flange's Hertz
+    stiffness seen vertically; the sum is more than the single point's k_v u (two springs
+    in parallel over the rail layers) and less than twice it."""
+    module = wheel_rail()
+    evaluate, _ = module.TWO_POINT["linear"]
+    out, (k_v, k_t, k_f, t_f) = _two_point(evaluate, 1e-4, 0.0, flange_angle_deg=40.0)
+    column = {name: j for j, name in enumerate(module.TWO_POINT_OUTPUTS)}
+    n0 = 60e3
+    u = n0 / k_v + 1e-4
+    rest = 1 / (1 / k_v - 1 / k_t)
+    k_fv = k_f / (1 + t_f**2)
+    w = (k_t + k_fv) * u / (rest + k_t + k_fv)
+    assert out[column["tread_vertical"]] == pytest.approx(k_t * (u - w), rel=1e-12)
+    assert out[column["flange_normal"]] == pytest.approx(k_fv * (u - w), rel=1e-12)
+    total = out[column["tread_vertical"]] + out[column["flange_normal"]]
+    assert k_v * u < total < 2 * k_v * u
+
+
+def _two_point(evaluate, press_m, flange_gap_m, *, flange_angle_deg, lateral_rate=0.0, mu=0.3):
+    """One wheel on two points: its tread (flat) and flange (at `flange_angle_deg`) under
+    the same axle, the flange `flange_gap_m` higher than the tread, the axle pressed
+    `press_m` into its rail; (outputs, (k_v, k_t, k_f, tan of the flange angle))."""
+    module = wheel_rail()
+    r0, n0, k_v, k_t, k_f = 0.46, 60e3, 8e7, 1.4e9, 0.9e9
+    t = np.tan(np.radians(flange_angle_deg))
+    constants = dict.fromkeys(module.TWO_POINT_CONSTANTS, 0.0)
+    constants |= dict(side=1.0, gravitational=1.0, rolling_radius=r0, static_load=n0,
+                      track_stiffness=k_v, f11=8e6, f22=7e6, f23=1e3, f33=20.0, semi_a=6e-3,
+                      semi_b=4e-3, hertz=1.0, hertz_stiffness_tread=k_t,
+                      hertz_stiffness_flange=k_f)  # fmt: skip
+    c = np.array([[constants[name] for name in module.TWO_POINT_CONSTANTS]])
+    tread = dict(H=0.0, A1=0.75, A2=0.0, B2=0.0, R=r0, R1=0.0, P=0.75, P1=-r0, T=0.0)
+    flange = dict(tread, H=-flange_gap_m, P=0.74, T=t)
+    value = np.array([[tread[n] for n in module.CHANNELS] + [flange[n] for n in module.CHANNELS]])
+    first = np.zeros_like(value)  # dH/dY = s tan(gamma): the flange's rise
+    first[0, len(module.CHANNELS) + module.CHANNELS.index("H")] = t
+    zero = np.zeros_like(value)
+    speed = 20.0
+    pose = np.array([[0.0, 0.0, -press_m, 0.0, 0.0]])
+    rates = np.array([[0.0, lateral_rate * speed, 0.0, 0.0, 0.0]])
+    rail = np.zeros((1, len(module.RAIL)))
+    law = np.array([mu])
+    out = evaluate(pose, rates, rail, value, first, zero, c, speed, law)[0]
+    return out, (k_v, k_t, k_f, t)
 
 
 @needs_compiler
@@ -123,44 +169,29 @@ def test_the_compiled_two_point_contact_equals_the_numpy_one():
     for seed, t in ((4, 0.0), (5, 3.1)):
         x = _state(v, 0.0055, seed)
         expected = drive(t, x)
-        assert np.abs(compiled.derivative(t, x) - expected).max() <= 1e-12 * np.abs(
-            expected
-        ).max()
+        assert np.abs(compiled.derivative(t, x) - expected).max() <= 1e-12 * np.abs(expected).max()
         expected = drive.jacobian(t, x)
-        assert np.abs(compiled.jacobian(t, x) - expected).max() <= 1e-12 * np.abs(
-            expected
-        ).max()
+        assert np.abs(compiled.jacobian(t, x) - expected).max() <= 1e-12 * np.abs(expected).max()
 
 
 @pytest.mark.parametrize("angle_deg", [30.0, 60.0, 70.0])
 def test_a_flange_point_sliding_at_the_friction_limit_gives_nadals_quotient(angle_deg):
-    """The generated contact with contact_plane 1 on a flange of angle gamma, sliding
-    laterally at full saturation (Shen-Hedrick-Elkins at a lateral creepage of 0.5): the
-    rail's force on the wheel has Y/Q = (tan g -+ mu) / (1 +- mu tan g), Nadal's
-    quotients for the two directions of sliding (climbing: the minus sign). In the
-    track's plane (contact_plane 0) it was tan g -+ mu."""
-    mu, t = 0.3, np.tan(np.radians(angle_deg))
+    """The flange point of a wheel whose tread has lifted (1 mm clear), in its contact
+    plane, sliding laterally at full saturation (Shen-Hedrick-Elkins at a lateral
+    creepage of 0.5): the rail's force on the wheel has Y/Q = (tan g -+ mu) / (1 +- mu
+    tan g), Nadal's quotients for the two directions of sliding (climbing: the minus
+    sign). In the track's plane, as a single point is, it would be tan g -+ mu."""
     module = wheel_rail()
-    evaluate, _ = module.CONTACT["shen-hedrick-elkins"]
-    names, outputs = module.CONSTANTS, module.OUTPUTS
-    r0, n0, k = 0.46, 60e3, 1.2e9
-    constants = dict.fromkeys(names, 0.0)
-    constants |= dict(side=1.0, gravitational=1.0, rolling_radius=r0, static_load=n0,
-                      track_stiffness=k, f11=8e6, f22=7e6, f23=1e3, f33=20.0, semi_a=6e-3,
-                      semi_b=4e-3, hertz=1.0, contact_plane=1.0)  # fmt: skip
-    c = np.array([[constants[name] for name in names]])
-    channels = dict(H=0.0, A1=0.75, A2=0.0, B2=0.0, R=r0, R1=0.0, P=0.75, P1=-r0, T=t)
-    value = np.array([[channels[name] for name in module.CHANNELS]])
-    zero = np.zeros_like(value)
-    speed = 20.0
+    evaluate, _ = module.TWO_POINT["shen-hedrick-elkins"]
+    column = {name: j for j, name in enumerate(module.TWO_POINT_OUTPUTS)}
+    mu = 0.3
     ratios = []
     for direction in (1.0, -1.0):
-        pose = np.array([[0.0, 0.0, -1e-4, 0.0, 0.0]])  # pressed 0.1 mm into its rail
-        rates = np.array([[0.0, direction * 0.5 * speed, 0.0, 0.0, 0.0]])
-        rail = np.zeros((1, len(module.RAIL)))
-        law = np.array([mu])
-        out = evaluate(pose, rates, rail, value, zero, zero, c, speed, law)[0]
-        column = {name: j for j, name in enumerate(outputs)}
-        ratios.append(abs(out[column["lateral"]] / out[column["vertical"]]))
+        out, (*_, t) = _two_point(
+            evaluate, -1e-3 + 1e-4, -1e-3, flange_angle_deg=angle_deg,
+            lateral_rate=0.5 * direction, mu=mu,
+        )  # fmt: skip
+        assert out[column["tread_normal"]] == 0.0
+        ratios.append(abs(out[column["flange_lateral"]] / out[column["flange_vertical"]]))
     nadal = sorted([(t - mu) / (1 + mu * t), (t + mu) / (1 - mu * t)])
     assert np.allclose(sorted(ratios), nadal, rtol=2e-3)

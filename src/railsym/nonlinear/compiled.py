@@ -51,7 +51,8 @@ STRUCTS = {
         ("const Sparse *", "input_displacement"),
         ("const Sparse *", "input_velocity"),
         ("const double *", "static_load_force"),  # b0
-        # per point the generated code's CONSTANTS (points x contacts, WHEEL_RAIL_CONSTANTS)
+        # per contact the generated code's CONSTANTS (contacts, WHEEL_RAIL_CONSTANTS, or
+        # TWO_POINT_CONSTANTS with two points)
         ("const double *", "contact_constants"),
         ("const int *", "rail_vertical"),  # each wheel's rail channels in the record
         ("const int *", "rail_lateral"),
@@ -157,18 +158,21 @@ def c_header() -> str:
         f"{list(module.CONSTANTS).index('track_stiffness')} }};",
         f"enum {{ OUTPUTS = {len(module.OUTPUTS)}, RAIL_CHANNELS = {len(module.RAIL)}, "
         f"WHEEL_RAIL_INPUTS = {len(module.POSE) * 2 + len(module.RAIL)} }};",
+        f"enum {{ TWO_POINT_CONSTANTS = {len(module.TWO_POINT_CONSTANTS)}, "
+        f"TWO_POINT_OUTPUTS = {len(module.TWO_POINT_OUTPUTS)} }};",
         "/* railsym_wr_forces[law] gives out[POSE + 1]: the generalised forces, then the",
         " * unclipped normal force. */",
         "typedef void (*railsym_wr_forces_fn)(const double *, const double *, const double *,",
         "    const double *, const double *, const double *, const double *, double,",
         "    const double *, double *);",
-        "extern const railsym_wr_forces_fn railsym_wr_forces[];",
+        "extern const railsym_wr_forces_fn railsym_wr_forces[], railsym_wr_two_point_forces[];",
         "/* railsym_wr_contacts[law] gives out[OUTPUTS] (the load first) and, where its last",
         " * argument is not NULL, d load / d (pose, rates, rail) (POSE x WHEEL_RAIL_INPUTS). */",
         "typedef void (*railsym_wr_contact_fn)(const double *, const double *, const double *,",
         "    const double *, const double *, const double *, const double *, double,",
         "    const double *, double *, double *);",
-        "extern const railsym_wr_contact_fn railsym_wr_contacts[];",
+        "extern const railsym_wr_contact_fn railsym_wr_contacts[],",
+        "    railsym_wr_two_point_contacts[];",
     ]
     for name, fields in STRUCTS.items():
         lines.append("typedef struct {")

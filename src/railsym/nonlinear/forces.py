@@ -30,17 +30,20 @@ the axle's lateral position Y):
   (railsym.contact.creep_laws) with the normal force N, Kalker's coefficients of the
   model at the static load following Hertz at other loads (ContactPatch with
   reference_load N0: f11, f22 ~ N^(2/3), f23 ~ N, f33 ~ N^(4/3)). The creep forces lie in
-  the track plane as in the linear model, right for a tread's small contact angle; at a
-  steep flange the single point's vertical component of the lateral creep force, the
-  normal load N / cos(gamma) and the rolling spin -s sin(gamma) / r are not represented.
-- two-point contact (`points` 2): each wheel carries a second contact point, the flange
-  point (railsym.nonlinear.geometry.two_point: the wheel's flange region only, the first
-  point its tread), with the same law N = N0 - k_v (g - xi_v) on its own gap, so that the
-  wheel's load is shared by the penetration of each point into the linearised Hertz
-  spring (the rail is one body under both: the model's rail layers carry their sum).
-  The flange point is resolved in its contact plane (generator/wheel_rail.py,
-  contact_plane): the load along its normal, its lateral creepage and creep force along
-  the plane, its spin with the rolling spin's share; it carries no static load.
+  the track plane as in the linear model: at flange contact the contact plane is steep,
+  and the vertical component of the lateral creep force there is not represented.
+- two-point contact (a geometry of two points per wheel, geometry.two_point): each wheel
+  touches its rail at its tread point, as above, and at its flange point, resolved in
+  its own contact plane: the creep law reads the load along its normal N / cos(gamma),
+  its lateral creepage and force lie along the plane's lateral direction (the force's
+  vertical part s sin(gamma) Fy is what Nadal's limit weighs) and its spin takes the
+  rolling spin's part -s sin(gamma) / r. The wheel's load is shared by the penetration
+  of each point into its own linearised Hertz spring (stiffness k_H along its normal,
+  from Hertz at the static load), over the rail layers both press on together: the
+  single point's track spring k_v is that Hertz spring in series with the rail layers,
+  so a point carries load only within its Hertz approach (about 0.05 mm) of touching,
+  and with the flange clear the tread point is the single point exactly. The formulas:
+  generator/wheel_rail.py (two_point_contact).
 - generalised forces: Q = (Fx, Fy, 0, (e_roll x R a) . F, (e_z x R a) . F + Mz cos(roll))
   + N (0, dg/dY, 1, dg/droll, dg/dyaw), e_roll = (cos(yaw), sin(yaw), 0), by virtual
   work with the partial velocities of v (Kane's method).
@@ -89,25 +92,51 @@ class ContactState:
     creepage: np.ndarray  # (3, ..., contacts): xi_x, xi_y, spin [1, 1, 1/m]
     creep: np.ndarray  # (3, ..., contacts): Fx, Fy [N], Mz [N m]
     contact_angle: np.ndarray  # [rad]
-    vertical: np.ndarray  # the vertical force of the rail on the wheel [N] (Q)
+    #: a wheel on two points: (tread, flange), each a ContactState without its own load
+    #: (None); the wheel's then has the points' forces summed, normal their vertical
+    #: forces, and the creepages and contact angle of its more loaded point
+    points: tuple = ()
 
     @classmethod
-    def of(cls, out):
-        """From the generated outputs (..., contacts, OUTPUTS)."""
-        column = {name: k for k, name in enumerate(wheel_rail().OUTPUTS)}
+    def of(cls, out, *, names=None, prefix=""):
+        """From the generated outputs (..., contacts, OUTPUTS), or a point's (`prefix`)
+        among a two-point contact's (`names` TWO_POINT_OUTPUTS)."""
+        column = {name: k for k, name in enumerate(names or wheel_rail().OUTPUTS)}
 
         def at(name):
-            return out[..., column[name]]
+            return out[..., column[prefix + name]]
+
+        three = ("longitudinal", "lateral", "spin")
+        return cls(
+            load=None if prefix else out[..., :POSE],
+            normal=at("vertical" if prefix else "normal"),
+            normal_unclipped=at("normal_unclipped"),
+            lateral=at("lateral"),
+            creepage=np.stack([at(f"creepage_{k}") for k in three]),
+            creep=np.stack([at(f"creep_{k}") for k in three]),
+            contact_angle=at("contact_angle"),
+        )
+
+    @classmethod
+    def of_two_points(cls, out):
+        """A wheel's state from a two-point contact's outputs (..., contacts,
+        TWO_POINT_OUTPUTS)."""
+        names = wheel_rail().TWO_POINT_OUTPUTS
+        tread, flange = (cls.of(out, names=names, prefix=p) for p in ("tread_", "flange_"))
+        heavier = flange.normal > tread.normal
+
+        def pick(a, b):
+            return np.where(heavier, b, a)
 
         return cls(
             load=out[..., :POSE],
-            normal=at("normal"),
-            normal_unclipped=at("normal_unclipped"),
-            lateral=at("lateral"),
-            creepage=np.stack([at(f"creepage_{k}") for k in ("longitudinal", "lateral", "spin")]),
-            creep=np.stack([at(f"creep_{k}") for k in ("longitudinal", "lateral", "spin")]),
-            contact_angle=at("contact_angle"),
-            vertical=at("vertical"),
+            normal=tread.normal + flange.normal,
+            normal_unclipped=out[..., names.index("normal_unclipped")],
+            lateral=tread.lateral + flange.lateral,
+            creepage=pick(tread.creepage, flange.creepage),
+            creep=pick(tread.creep, flange.creep),
+            contact_angle=pick(tread.contact_angle, flange.contact_angle),
+            points=(tread, flange),
         )
 
 
@@ -135,14 +164,13 @@ def semi_axes(longitudinal, lateral, *, youngs_modulus=YOUNGS_MODULUS, poisson_r
 
 
 class Contacts:
-    """The contacts of one vehicle: their constants, flags and geometry, and the law.
-    With a geometry of two points per wheel (geometry.two_point: contacts then tread
-    points), the flange points get the tread's constants, in their contact plane and
-    with no static load of their own; evaluate and jacobian still answer per wheel (the
-    points' loads summed), `points` per point."""
+    """The contacts of one vehicle: their constants, flags and geometry, and the law."""
 
-    def __init__(self, constants, flags, geometry, law):
+    def __init__(self, constants, flags, geometry, law, *, hertz=None):
+        """`hertz` (contacts, 2): each wheel's tread and flange Hertz stiffness [N/m]
+        where `geometry` has two points per wheel (geometry.two_point), else None."""
         c = np.asarray(constants, dtype=float)
+        self.hertz = None if hertz is None else np.asarray(hertz, dtype=float)
         self.side = np.asarray(flags["side"], dtype=float)
         self.gravitational = np.asarray(flags["gravitational"], dtype=bool)
         self.spin_creep = np.asarray(flags["spin_creep"], dtype=float)
@@ -150,14 +178,19 @@ class Contacts:
         self.static_load = c[:, 4]
         self.track_stiffness, self.track_damping = c[:, 5], c[:, 6]
         self.geometry, self.law = geometry, law
-        self.points = geometry.values.shape[0] // len(self.side)
         self.patch = _patch(c)
         self.constants = self._stacked()
         self.parameters = law.vector()
-        self._evaluate, self._jacobian = wheel_rail().CONTACT[law.name]
+        family = wheel_rail().CONTACT if self.hertz is None else wheel_rail().TWO_POINT
+        self._evaluate, self._jacobian = family[law.name]
+
+    @property
+    def points(self) -> int:
+        """Contact points per wheel (1, or 2 with a tread and a flange point)."""
+        return 1 if self.hertz is None else 2
 
     def _stacked(self):
-        """Per contact point the generated code's CONSTANTS, (points x contacts, k)."""
+        """Per contact the generated code's CONSTANTS, (contacts, k)."""
         p = self.patch
         columns = {
             "side": self.side,
@@ -174,90 +207,55 @@ class Contacts:
             "semi_a": p.semi_axis_rolling,
             "semi_b": p.semi_axis_lateral,
             "hertz": np.full(self.side.shape, float(p.reference_load is not None)),
-            "contact_plane": np.zeros(self.side.shape),
         }
-        tread = np.stack([columns[name] for name in wheel_rail().CONSTANTS], axis=1)
-        if self.points == 1:
-            return tread
-        flange = tread.copy()
         names = wheel_rail().CONSTANTS
-        flange[:, names.index("contact_plane")] = 1.0
-        # its whole normal force does work (no static share to take out)
-        flange[:, names.index("gravitational")] = 1.0
-        return np.concatenate([tread, flange])
+        if self.hertz is not None:
+            names = wheel_rail().TWO_POINT_CONSTANTS
+            columns["hertz_stiffness_tread"] = self.hertz[:, 0]
+            columns["hertz_stiffness_flange"] = self.hertz[:, 1]
+        return np.stack([columns[name] for name in names], axis=1)
 
     def _arguments(self, pose, rates, speed, rail):
-        """The generated code's arguments for every point; `rail` a tuple of up to RAIL
-        channels (the irregularity's four, then the turn rate), the ones left out zero."""
+        """The generated code's arguments; `rail` a tuple of up to RAIL channels (the
+        irregularity's four, then the turn rate), the ones left out zero."""
         channels = np.zeros(pose.shape[:-1] + (RAIL,))
         for k, channel in enumerate(rail or ()):
             channels[..., k] = channel
-        if self.points > 1:
-            pose, rates, channels = (
-                np.concatenate([a] * self.points, axis=-2) for a in (pose, rates, channels)
+        rail = channels
+        shift = pose[..., 1] - rail[..., 2]
+        if self.hertz is None:
+            value, first, second = self.geometry.evaluate(shift)
+        else:  # each wheel's tread channels, then its flange's
+            count = shift.shape[-1]
+            both = self.geometry.evaluate(np.concatenate([shift, shift], axis=-1))
+            value, first, second = (
+                np.concatenate([a[..., :count, :], a[..., count:, :]], axis=-1) for a in both
             )
-        value, first, second = self.geometry.evaluate(pose[..., 1] - channels[..., 2])
-        return (pose, rates, channels, value, first, second, self.constants, speed, self.parameters)
-
-    def evaluate_points(self, pose, rates, speed, rail=None):
-        """ContactState of every point (..., points x contacts): the tread points first."""
-        return ContactState.of(self._evaluate(*self._arguments(pose, rates, speed, rail)))
+        return (pose, rates, rail, value, first, second, self.constants, speed, self.parameters)
 
     def evaluate(self, pose, rates, speed, rail=None):
-        """ContactState of every wheel at poses and rates (..., contacts, 5), with each
-        wheel's rail channels (vertical, its rate, lateral, its rate, the frame's turn
-        rate; each (..., contacts)) or None (the nominal straight track)."""
-        return self.per_wheel(self.evaluate_points(pose, rates, speed, rail))
-
-    def per_wheel(self, state):
-        """A wheel's ContactState from its points': forces summed, its normal the points'
-        vertical forces, unclipped the largest (the wheel lifts when every point does);
-        the creepages and the contact angle of its more loaded point."""
-        if self.points == 1:
-            return state
-        count = len(self.side)
-
-        def split(a):
-            return np.stack([a[..., k * count : (k + 1) * count] for k in range(self.points)])
-
-        normal = split(state.vertical)
-        heavier = np.argmax(normal, axis=0)
-
-        def pick(a):
-            return np.take_along_axis(split(a), heavier[None], axis=0)[0]
-
-        load = np.moveaxis(split(np.moveaxis(state.load, -1, 0)).sum(axis=0), 0, -1)
-        return ContactState(
-            load=load,
-            normal=normal.sum(axis=0),
-            normal_unclipped=split(state.normal_unclipped).max(axis=0),
-            lateral=split(state.lateral).sum(axis=0),
-            creepage=np.stack([pick(a) for a in state.creepage]),
-            creep=np.stack([split(a).sum(axis=0) for a in state.creep]),
-            contact_angle=pick(state.contact_angle),
-            vertical=normal.sum(axis=0),
-        )
+        """ContactState at poses and rates (..., contacts, 5), with each wheel's rail
+        channels (vertical, its rate, lateral, its rate, the frame's turn rate; each
+        (..., contacts)) or None (the nominal straight track)."""
+        out = self._evaluate(*self._arguments(pose, rates, speed, rail))
+        return ContactState.of(out) if self.hertz is None else ContactState.of_two_points(out)
 
     def gap(self, pose):
-        """(g, (dg/dY, dg/droll, dg/dyaw)) of every wheel's tread point over its nominal
-        rail at poses (..., contacts, 5): the gap the normal force N = N0 - k_v g reads
-        at rest."""
+        """(g, (dg/dY, dg/droll, dg/dyaw)) of every wheel (its tread point) over its
+        nominal rail at poses (..., contacts, 5): the gap the normal force N = N0 - k_v g
+        reads at rest."""
         out = self._evaluate(*self._arguments(pose, np.zeros_like(pose), 1.0, None))
-        out = out[..., : len(self.side), :]
-        column = {name: k for k, name in enumerate(wheel_rail().OUTPUTS)}
-        gap, *grad = (out[..., column[n]] for n in ("gap", "gap_y", "gap_roll", "gap_yaw"))
+        names = wheel_rail().OUTPUTS if self.hertz is None else wheel_rail().TWO_POINT_OUTPUTS
+        prefix = "" if self.hertz is None else "tread_"
+        column = {name: k for k, name in enumerate(names)}
+        gap, *grad = (out[..., column[prefix + n]] for n in ("gap", "gap_y", "gap_roll", "gap_yaw"))
         return gap, tuple(grad)
 
     def jacobian(self, pose, rates, speed, rail=None, *, with_rail=False):
         """d load / d (pose, rates): (..., contacts, 5, 10), exact (generated; every
-        contact depends on its own pose, rates and rail only; a wheel's points summed);
-        with_rail, by the rail's channels too (..., contacts, 5, INPUTS)."""
+        contact depends on its own pose, rates and rail only); with_rail, by the rail's
+        channels too (..., contacts, 5, INPUTS)."""
         _, jacobian = self._jacobian(*self._arguments(pose, rates, speed, rail))
-        if self.points > 1:
-            count = len(self.side)
-            jacobian = sum(
-                jacobian[..., k * count : (k + 1) * count, :, :] for k in range(self.points)
-            )
         return jacobian if with_rail else jacobian[..., : 2 * POSE]
 
 

@@ -243,15 +243,24 @@ def knife_edge(constants, sides) -> WheelGeometry:
     )
 
 
-def two_point(table, sides) -> WheelGeometry:
-    """The channels of two points per wheel, the tread points of every contact and then
-    their flange points (railsym.contact.geometry.two_point_tables: each the lowest point
-    of its region of the wheel), both heights H from the tread's at Y = 0, so that a
-    point's gap over its rail says how far it is from touching when the other carries
-    the wheel (the rigid contact is the higher H)."""
+def two_point(table, sides, static_load):
+    """(WheelGeometry, Hertz stiffness (contacts, 2) [N/m]) of two points per wheel: the
+    channels of the tread points of every contact and then of their flange points
+    (railsym.contact.geometry.two_point_tables: each the lowest point of its region of
+    the wheel), both heights H from the tread's at Y = 0, so that a point's gap over its
+    rail says how far it is from touching when the other carries the wheel (the rigid
+    contact is the higher H); each point's linearised Hertz stiffness along its normal,
+    1.5 N0 / delta0 at the static wheel load N0 (railsym.contact.hertz), the tread's at
+    the centred contact, the flange's where it first touches its rail."""
     from ..contact.geometry import two_point_tables
 
     tread, flange = two_point_tables(table)
+    hertz = np.array(
+        [
+            [_hertz(t, s, load) for t in (tread, flange)]
+            for s, load in zip(sides, static_load, strict=True)
+        ]
+    )
     first = from_table(tread, sides)
     centre = int(np.argmin(np.abs(tread.shift_mm)))
     reference = {
@@ -259,7 +268,7 @@ def two_point(table, sides) -> WheelGeometry:
         for side in ("left", "right")
     }
     second = from_table(flange, sides, reference=reference)
-    return replace(
+    both = replace(
         first,
         start=np.r_[first.start, second.start],
         step=np.r_[first.step, second.step],
@@ -267,6 +276,32 @@ def two_point(table, sides) -> WheelGeometry:
         slopes=np.concatenate([first.slopes, second.slopes]),
         source=f"{first.source}, two points per wheel (tread and flange regions)",
     )
+    return both, hertz
+
+
+def _hertz(region, s, load):
+    """The linearised Hertz stiffness [N/m] of one point of a region's table: at the row
+    nearest the centre where the region has its own contact (a tangency), towards the
+    side's flange."""
+    from ..contact.hertz import hertz_contact
+    from .forces import POISSON_RATIO, YOUNGS_MODULUS
+
+    side = "left" if s > 0 else "right"
+    y = region.shift_mm
+    rows = np.flatnonzero(region[f"valid_{side}"] & ((y >= 0) if s > 0 else (y <= 0)))
+    if not rows.size:
+        raise ParameterError(f"two-point contact: the {side} wheel's region never touches its rail")
+    row = rows[np.argmin(np.abs(y[rows]))]
+    hertz = hertz_contact(
+        float(load),
+        youngs_modulus=YOUNGS_MODULUS,
+        poisson_ratio=POISSON_RATIO,
+        rolling_radius=region[f"rolling_radius_{side}_mm"][row] * 1e-3,
+        rail_transverse_curvature=region[f"rail_curvature_{side}_per_mm"][row] * 1e3,
+        wheel_transverse_curvature=region[f"wheel_curvature_{side}_per_mm"][row] * 1e3,
+        contact_angle=region[f"contact_angle_{side}_rad"][row],
+    )
+    return 1.5 * float(load) / float(hertz.approach)
 
 
 def from_table(table, sides, *, reference=None) -> WheelGeometry:

@@ -160,29 +160,30 @@ static void rail_under(const Model *m, int c, double distance, double speed, dou
     rail[1] *= speed, rail[3] *= speed;
 }
 
+/* Contact c's channels at `shift`, its points' one after the other (a wheel on two points:
+ * its tread's rows c, its flange's contacts + c), and its constants. */
+static const double *contact_channels(const Model *m, int c, double shift, double *value,
+                                      double *first, double *second)
+{
+    channels(m, c, shift, value, first, second);
+    if (m->points == 1)
+        return m->contact_constants + (long)c * WHEEL_RAIL_CONSTANTS;
+    channels(m, m->contacts + c, shift, value + CHANNELS, first + CHANNELS, second + CHANNELS);
+    return m->contact_constants + (long)c * TWO_POINT_CONSTANTS;
+}
+
 /* The generalised forces conjugate to the pose of contact c: the generated forces of the
- * model's creep law (generated/wheel_rail.c) at the channels read on its rail, summed
- * over the wheel's points (point p of contact c is row p * contacts + c of the geometry
- * and the constants); the watch gets the largest unclipped normal force (the wheel lifts
- * when every point does). */
+ * model's creep law (generated/wheel_rail.c) at the channels read on its rail. */
 static void contact_load(const Model *m, int c, const double *pose, const double *rate,
                          const double *rail, double speed, double *load, Watch *watch)
 {
-    double value[CHANNELS], first[CHANNELS], second[CHANNELS], out[POSE + 1];
+    double value[2 * CHANNELS], first[2 * CHANNELS], second[2 * CHANNELS], out[POSE + 1];
     const double shift = pose[1] - rail[2]; /* on the wheel's rail */
-    memset(load, 0, sizeof(double) * POSE);
-    watch->shift[c] = shift;
-    for (int p = 0; p < m->points; ++p) {
-        const int row = p * m->contacts + c;
-        channels(m, row, shift, value, first, second);
-        railsym_wr_forces[m->law](pose, rate, rail, value, first, second,
-                                  m->contact_constants + (long)row * WHEEL_RAIL_CONSTANTS,
-                                  speed, m->law_parameters, out);
-        for (int k = 0; k < POSE; ++k)
-            load[k] += out[k];
-        if (p == 0 || out[POSE] > watch->normal[c])
-            watch->normal[c] = out[POSE];
-    }
+    const double *constants = contact_channels(m, c, shift, value, first, second);
+    (m->points == 1 ? railsym_wr_forces : railsym_wr_two_point_forces)[m->law](
+        pose, rate, rail, value, first, second, constants, speed, m->law_parameters, out);
+    memcpy(load, out, sizeof(double) * POSE);
+    watch->normal[c] = out[POSE], watch->shift[c] = shift;
 }
 
 /* x' = f(t, x); the watch gets each contact's unclipped normal force and shift. */
@@ -288,25 +289,15 @@ static void linearised_contacts(const Model *m, double t, const double *x, doubl
         rate[railsym_nl_jacobian_contact[k] * POSE + railsym_nl_jacobian_pose[k]] +=
             jacobian[k] * x[n + railsym_nl_jacobian_coordinate[k]];
     for (int c = 0; c < nc; ++c) {
-        double rail[RAIL_CHANNELS], value[CHANNELS], first[CHANNELS], second[CHANNELS];
-        double out[OUTPUTS], own[POSE * WHEEL_RAIL_INPUTS];
-        double *wheel = local + (long)c * POSE * WHEEL_RAIL_INPUTS;
+        double rail[RAIL_CHANNELS], value[2 * CHANNELS], first[2 * CHANNELS];
+        double second[2 * CHANNELS], out[OUTPUTS > TWO_POINT_OUTPUTS ? OUTPUTS : TWO_POINT_OUTPUTS];
         rail_under(m, c, distance, speed, rail);
-        memset(load + c * POSE, 0, sizeof(double) * POSE);
-        memset(wheel, 0, sizeof(own));
-        for (int p = 0; p < m->points; ++p) { /* the wheel's points summed (contact_load) */
-            const int row = p * nc + c;
-            memset(own, 0, sizeof(own)); /* the generated code writes its nonzeros only */
-            channels(m, row, pose[c * POSE + 1] - rail[2], value, first, second);
-            railsym_wr_contacts[m->law](pose + c * POSE, rate + c * POSE, rail, value, first,
-                                        second,
-                                        m->contact_constants + (long)row * WHEEL_RAIL_CONSTANTS,
-                                        speed, m->law_parameters, out, own);
-            for (int k = 0; k < POSE; ++k)
-                load[c * POSE + k] += out[k];
-            for (int k = 0; k < POSE * WHEEL_RAIL_INPUTS; ++k)
-                wheel[k] += own[k];
-        }
+        const double *constants =
+            contact_channels(m, c, pose[c * POSE + 1] - rail[2], value, first, second);
+        (m->points == 1 ? railsym_wr_contacts : railsym_wr_two_point_contacts)[m->law](
+            pose + c * POSE, rate + c * POSE, rail, value, first, second, constants, speed,
+            m->law_parameters, out, local + (long)c * POSE * WHEEL_RAIL_INPUTS);
+        memcpy(load + c * POSE, out, sizeof(double) * POSE);
     }
 }
 
@@ -431,8 +422,8 @@ static int diverged(const Model *m, const Watch *w, int *contact)
 {
     for (int c = 0; c < m->contacts; ++c) {
         const double low = m->grid_start[c], high = low + m->grid_step[c] * (m->nodes - 1);
-        const double stiffness =
-            m->contact_constants[(long)c * WHEEL_RAIL_CONSTANTS + CONSTANT_TRACK_STIFFNESS];
+        const long stride = m->points == 1 ? WHEEL_RAIL_CONSTANTS : TWO_POINT_CONSTANTS;
+        const double stiffness = m->contact_constants[c * stride + CONSTANT_TRACK_STIFFNESS];
         if (stiffness > 0.0 && !(w->normal[c] > 0.0)) {
             *contact = c;
             return 1;

@@ -198,10 +198,14 @@ class NonlinearVehicle:
         self.parts = parts = Parts.of(vehicle)
         sides = parts.flags["side"]
         shape = parts.constants[:, [1, 2, 3]]
+        hertz = None
         if table is None:
             wheels = geometry.knife_edge(shape, sides)
+        elif two_point:
+            _check_two_point(vehicle, parts.constants)
+            wheels, hertz = geometry.two_point(table, sides, parts.constants[:, 4])
         else:
-            wheels = (geometry.two_point if two_point else geometry.from_table)(table, sides)
+            wheels = geometry.from_table(table, sides)
         self.two_point = bool(two_point)
         self.contact_smoothing = float(contact_smoothing)
         wheels = geometry.smoothed(wheels, self.contact_smoothing)
@@ -212,7 +216,7 @@ class NonlinearVehicle:
                 "one (its friction limit is mu N)"
             )
         self.law = law
-        self.contacts = Contacts(parts.constants, parts.flags, wheels, law)
+        self.contacts = Contacts(parts.constants, parts.flags, wheels, law, hertz=hertz)
         self.n = n = parts.mass.shape[0]
         self.mass_inverse = np.linalg.inv(parts.mass)
         self._inputs(vehicle)
@@ -309,6 +313,18 @@ class NonlinearVehicle:
         out[n:, :n] = self.mass_inverse @ (dq - stiffness)
         out[n:, n:] = self.mass_inverse @ (dqd - damping)
         return out
+
+
+def _check_two_point(vehicle, constants):
+    """Two points share a wheel's load through their Hertz springs over the track's
+    vertical springs: a model needs both, a wheel load and a track spring."""
+    load, stiffness = constants[:, 4], constants[:, 5]
+    if not (np.all(load > 0) and np.all(stiffness > 0)):
+        raise ParameterError(
+            f"two-point contact needs a wheel load and a vertical track spring under every "
+            f"wheel: model '{vehicle.name}' declares "
+            + ("no wheel load" if not np.all(load > 0) else "no vertical track spring")
+        )
 
 
 #: What the lateral track springs and dampers become on a curve [N/m, N s/m]
