@@ -117,3 +117,33 @@ def test_a_curve_without_an_equilibrium_gives_no_numbers_in_json(capsys, tmp_pat
     assert curve["wheelsets"] == [] and curve["assessment"] == []
     rows = (tmp_path / "curving.csv").read_text().splitlines()
     assert len(rows) == 1  # the header only: no numbers of a curve that has none
+
+
+def test_two_point_contact_reports_each_wheels_points(capsys, tmp_path):
+    code, out, err = run(capsys, "--model", "icf37", *PROFILES, "--radius", "300",
+                         "--cant-deficiency", "75", "--speed", "70", "--two-point", "--json",
+                         "--no-plots", "--output", str(tmp_path))  # fmt: skip
+    assert code == 0, err
+    answer = json.loads(out)
+    assert "two-point contact" in answer["contact"]
+    wheel = answer["curves"][0]["wheelsets"][0]["wheels"]["outer"]
+    assert set(wheel["points"]) == {"tread", "flange"}
+    total = sum(p["Q_kN"] for p in wheel["points"].values())
+    assert wheel["Q_kN"] == pytest.approx(total)
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--linear"], "--two-point: the linear model (--linear) has one contact per wheel"),
+        ([], "--two-point needs wheel and rail profiles"),
+    ],
+)
+def test_two_point_contact_is_refused_where_it_cannot_be(capsys, tmp_path, extra, message):
+    profiles = PROFILES if extra else ["--cant-base", "1676"]
+    code, out, err = run(capsys, "--model", "icf37", *profiles, "--radius", "600", "--cant",
+                         "100", "--speed", "80", "--two-point", *extra, "--output",
+                         str(tmp_path / "out"))  # fmt: skip
+    assert code == 2 and out == ""
+    assert err.strip().count("\n") == 0 and message in err
+    assert not (tmp_path / "out").exists()

@@ -195,3 +195,51 @@ def test_a_flange_point_sliding_at_the_friction_limit_gives_nadals_quotient(angl
         ratios.append(abs(out[column["flange_lateral"]] / out[column["flange_vertical"]]))
     nadal = sorted([(t - mu) / (1 + mu * t), (t + mu) / (1 - mu * t)])
     assert np.allclose(sorted(ratios), nadal, rtol=2e-3)
+
+
+def _curving(two_point, radius, *, speed_kmh=100.0, cant_mm=90.0):
+    from railsym.curving.curve import SteadyCurve
+    from railsym.curving.results import curving_result
+    from railsym.curving.steady import steady_curving
+
+    nonlinear = NonlinearVehicle(
+        vehicle("icf37"), table=table(), creep="shen-hedrick-elkins", friction=0.4,
+        contact_smoothing=5e-4, two_point=two_point,
+    )  # fmt: skip
+    curve = SteadyCurve(radius, cant_mm, speed_kmh / 3.6, "left", 1750.0)
+    return curving_result(steady_curving(nonlinear, curve))
+
+
+def test_in_a_wide_curve_the_flanges_stay_clear_and_two_points_are_one():
+    """R = 3000 m: no wheel reaches its flange, and the two-point answer is the single
+    point's (to the solver's tolerance), each wheel's load on its tread."""
+    one, two = _curving(False, 3000.0), _curving(True, 3000.0)
+    assert one.converged and two.converged
+    for a, b in zip(one.axles, two.axles, strict=True):
+        assert b.lateral_shift_mm == pytest.approx(a.lateral_shift_mm, abs=1e-6)
+        assert b.angle_of_attack_mrad == pytest.approx(a.angle_of_attack_mrad, abs=1e-6)
+        for side in ("outer", "inner"):
+            wheel = b.wheels[side]
+            assert wheel.points["flange"].vertical_force_kn == 0.0
+            assert not wheel.flange_contact
+            assert wheel.vertical_force_kn == pytest.approx(a.wheels[side].vertical_force_kn)
+
+
+def test_a_flanging_wheel_reports_both_points_and_their_sums():
+    """R = 300 m: the leading outer wheels run on their flange root. The wheel's Y, Q and
+    T gamma are its points' sums; the flange point's contact angle is the flange root's
+    (above 20 deg), the tread point's a tread's (below 12 deg); the wheel is in flange
+    contact because its flange point carries load, and no note says its forces are in
+    the track plane (they are in the flange's contact plane)."""
+    result = _curving(True, 300.0, speed_kmh=70.0)
+    assert result.converged
+    lead = result.axles[0].wheels["outer"]
+    tread, flange = lead.points["tread"], lead.points["flange"]
+    assert lead.flange_contact and flange.vertical_force_kn > 0
+    assert lead.lateral_force_kn == pytest.approx(tread.lateral_force_kn + flange.lateral_force_kn)
+    assert lead.vertical_force_kn == pytest.approx(
+        tread.vertical_force_kn + flange.vertical_force_kn
+    )
+    assert lead.wear_number_n == pytest.approx(tread.wear_number_n + flange.wear_number_n)
+    assert np.degrees(flange.contact_angle_rad) > 20 > 12 > np.degrees(tread.contact_angle_rad)
+    assert not any("track plane" in note for note in result.notes)

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
+
 from ..errors import AnalysisError, InputError
 from ..units import KMH
 from .common import analysis_options, cant_base_of, dry_run, output_folder, output_option
@@ -57,6 +59,12 @@ def curving_contact_options(p):
         f"default {CONTACT_SMOOTHING_MM:g}: lets Newton pass a contact-point jump)",
     )
     p.add_argument("--linear", action="store_true", help="the linear model's K(V) x = F xi")
+    p.add_argument(
+        "--two-point",
+        action="store_true",
+        help="two contact points per wheel, tread and flange, the load shared by each one's "
+        "Hertz spring, the flange's forces in its contact plane (needs profiles)",
+    )
 
 
 def _curve_options(p):
@@ -91,6 +99,7 @@ def cant_base_option(p):
 
 def cmd_curving(args):
     curves, against = _curves(args)
+    check_two_point(args)
     vehicle = base_vehicle(args)
     contact = nonlinear_contact(args)
     nonlinear = contact.on(vehicle)
@@ -123,6 +132,18 @@ def cmd_curving(args):
             f"R = {first.curve.radius_m:g} m at {first.curve.speed / KMH:g} km/h: {first.reason}"
         )
     return 0
+
+
+def check_two_point(args):
+    """--two-point needs the profiles' flange and the nonlinear contact."""
+    if not getattr(args, "two_point", False):
+        return
+    if getattr(args, "linear", False):
+        raise InputError("--two-point: the linear model (--linear) has one contact per wheel")
+    from .simulate import profiles_of
+
+    if profiles_of(args) is None:
+        raise InputError("--two-point needs wheel and rail profiles (--wheel, --rail, --gauge)")
 
 
 def _curves(args):
@@ -181,8 +202,9 @@ def _lines(results):
             if a.wheels:
                 o, i = a.wheels["outer"], a.wheels["inner"]
                 text += (f", outer Y {o.lateral_force_kn:.1f} kN Q {o.vertical_force_kn:.1f} kN "
-                         f"Y/Q {o.y_over_q:.2f}{' flange' if o.flange_contact else ''}, inner "
-                         f"Y/Q {i.y_over_q:.2f}, sum Y {a.sum_y_kn:.1f} kN")  # fmt: skip
+                         f"Y/Q {o.y_over_q:.2f}{' flange' if o.flange_contact else ''}"
+                         f"{_flange_point(o)}, inner Y/Q {i.y_over_q:.2f}, sum Y "
+                         f"{a.sum_y_kn:.1f} kN")  # fmt: skip
             lines.append(text)
         for crit in r.criteria:
             mark = "" if crit.checked else " (limit unchecked)"
@@ -191,6 +213,15 @@ def _lines(results):
                          f"{'pass' if crit.passed else 'FAIL'}{mark}")  # fmt: skip
         lines += [f"  note: {n}" for n in r.notes]
     return lines
+
+
+def _flange_point(wheel):
+    """' (flange point Y .. Q ..)' of a two-point wheel whose flange carries load."""
+    flange = wheel.points.get("flange")
+    if flange is None or not flange.vertical_force_kn > 0:
+        return ""
+    return (f" (flange point Y {flange.lateral_force_kn:.1f} kN Q "
+            f"{flange.vertical_force_kn:.1f} kN at {np.degrees(flange.contact_angle_rad):.0f} deg)")  # fmt: skip
 
 
 def steady_curves(args):

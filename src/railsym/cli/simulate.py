@@ -288,6 +288,7 @@ def nonlinear_contact(args):
         friction=friction,
         surface=surface,
         smoothing=getattr(args, "contact_smoothing", 0.0) * 1e-3,
+        two_point=getattr(args, "two_point", False),
     )
 
 

@@ -10,7 +10,10 @@ its forces, and the criteria (assessment.py), with the signs a curving engineer 
   vertical force, Y/Q, the contact angle [rad] (its magnitude), flange contact (beyond
   20 deg, railsym.nonlinear.system.FLANGE_ANGLE), the creepages and creep forces (the
   nonlinear contact's conventions, railsym.nonlinear.forces) and T gamma = |Fx xi_x| +
-  |Fy xi_y| [N].
+  |Fy xi_y| [N]. With two-point contact (railsym.nonlinear.forces) each wheel's points
+  too, tread and flange, each with its own forces, contact angle, creepages and T gamma:
+  the wheel's Y, Q and T gamma are their sums, its contact angle and creepages those of
+  its more loaded point, and it is in flange contact where its flange point carries load.
 - per axle sum Y [kN], the two wheels' lateral force on the track towards the outside of
   the curve (the track-shifting force); per bogie frame its yaw from the local tangent
   [mrad], positive pointing towards the outer rail.
@@ -18,7 +21,7 @@ its forces, and the criteria (assessment.py), with the signs a curving engineer 
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -36,9 +39,9 @@ DEFAULT_FLANGE_FRICTION = 0.3
 
 
 @dataclass(frozen=True)
-class Wheel:
-    side: str  # outer or inner
-    contact: str
+class Point:
+    """One contact point of a wheel, or the wheel's single one."""
+
     lateral_force_kn: float
     vertical_force_kn: float
     contact_angle_rad: float
@@ -46,23 +49,12 @@ class Wheel:
     creep_force_kn: tuple  # Fx, Fy [kN], Mz [kN m]
     wear_number_n: float
 
-    @property
-    def y_over_q(self):
-        return self.lateral_force_kn / self.vertical_force_kn if self.vertical_force_kn else np.inf
-
-    @property
-    def flange_contact(self):
-        return bool(self.contact_angle_rad > FLANGE_ANGLE)
-
     def as_dict(self):
         return {
-            "contact": self.contact,
             "Y_kN": self.lateral_force_kn,
             "Q_kN": self.vertical_force_kn,
-            "Y_over_Q": self.y_over_q,
             "T_gamma_N": self.wear_number_n,
             "contact_angle_rad": self.contact_angle_rad,
-            "flange_contact": self.flange_contact,
             "creepages": dict(
                 zip(("longitudinal", "lateral", "spin_per_m"), self.creepage, strict=True)
             ),
@@ -70,6 +62,30 @@ class Wheel:
                 zip(("Fx_kN", "Fy_kN", "Mz_kNm"), self.creep_force_kn, strict=True)
             ),
         }
+
+
+@dataclass(frozen=True)
+class Wheel(Point):
+    side: str = "outer"  # outer or inner
+    contact: str = ""
+    points: dict = field(default_factory=dict)  # {"tread": Point, "flange": Point}, or {}
+
+    @property
+    def y_over_q(self):
+        return self.lateral_force_kn / self.vertical_force_kn if self.vertical_force_kn else np.inf
+
+    @property
+    def flange_contact(self):
+        if self.points:
+            return bool(self.points["flange"].vertical_force_kn > 0)
+        return bool(self.contact_angle_rad > FLANGE_ANGLE)
+
+    def as_dict(self):
+        out = {"contact": self.contact, **super().as_dict()}
+        out |= {"Y_over_Q": self.y_over_q, "flange_contact": self.flange_contact}
+        if self.points:
+            out["points"] = {name: p.as_dict() for name, p in self.points.items()}
+        return out
 
 
 @dataclass(frozen=True)
@@ -179,7 +195,8 @@ def _steep_contact_notes(axles_out):
     notes = []
     for axle in axles_out:
         for wheel in axle.wheels.values():
-            if not (wheel.flange_contact and wheel.vertical_force_kn > 0):
+            # two points: the flange's is in its own contact plane, the tread's angle small
+            if wheel.points or not (wheel.flange_contact and wheel.vertical_force_kn > 0):
                 continue
             gamma = wheel.contact_angle_rad
             vertical = abs(wheel.creep_force_kn[1]) * np.sin(gamma)
@@ -226,26 +243,37 @@ def _wheel_forces(nonlinear, solution):
         return {}
     contact, _ = problem.contact(solution.q, solution.fraction)
     names, side = nonlinear.parts.contacts, nonlinear.contacts.side
-    field_side = -side * np.real(contact.lateral)
     outer_side = -solution.curve.sign
     out = {}
     for axle, pair in axles(nonlinear).items():
         out[axle] = {}
         for k in pair:
-            creepage = tuple(float(np.real(contact.creepage[i][k])) for i in range(3))
-            creep = tuple(float(np.real(contact.creep[i][k])) * 1e-3 for i in range(3))
-            wear = assessment.wear_number(creep[0] * 1e3, creep[1] * 1e3, creepage[0], creepage[1])
-            out[axle]["outer" if side[k] == outer_side else "inner"] = Wheel(
-                "outer" if side[k] == outer_side else "inner",
-                names[k],
-                float(field_side[k]) * 1e-3,
-                float(np.real(contact.normal[k])) * 1e-3,
-                abs(float(contact.contact_angle[k])),
-                creepage,
-                creep,
-                float(wear),
-            )
+            where = "outer" if side[k] == outer_side else "inner"
+            points = {}
+            if contact.points:
+                tread, flange = contact.points
+                points = {"tread": _point(tread, k, side[k]), "flange": _point(flange, k, side[k])}
+            wheel = _point(contact, k, side[k])
+            if points:  # the wheel's wear is its points' together
+                wear = sum(p.wear_number_n for p in points.values())
+                wheel = replace(wheel, wear_number_n=wear)
+            out[axle][where] = Wheel(**wheel.__dict__, side=where, contact=names[k], points=points)
     return out
+
+
+def _point(state, k, side) -> Point:
+    """Contact k's point of a ContactState, its lateral force towards the field side."""
+    creepage = tuple(float(np.real(state.creepage[i][k])) for i in range(3))
+    creep = tuple(float(np.real(state.creep[i][k])) * 1e-3 for i in range(3))
+    wear = assessment.wear_number(creep[0] * 1e3, creep[1] * 1e3, creepage[0], creepage[1])
+    return Point(
+        float(-side * np.real(state.lateral[k])) * 1e-3,
+        float(np.real(state.normal[k])) * 1e-3,
+        abs(float(np.real(state.contact_angle[k]))),
+        creepage,
+        creep,
+        float(wear),
+    )
 
 
 def _friction(nonlinear, friction):

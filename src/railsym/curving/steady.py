@@ -100,6 +100,7 @@ def rigid_track(nonlinear):
         table=nonlinear.table,
         creep=nonlinear.law,
         contact_smoothing=nonlinear.contact_smoothing,
+        two_point=nonlinear.two_point,
     )
 
 
