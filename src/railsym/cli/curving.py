@@ -220,8 +220,9 @@ def _flange_point(wheel):
     flange = wheel.points.get("flange")
     if flange is None or not flange.vertical_force_kn > 0:
         return ""
+    angle = np.degrees(flange.contact_angle_rad)
     return (f" (flange point Y {flange.lateral_force_kn:.1f} kN Q "
-            f"{flange.vertical_force_kn:.1f} kN at {np.degrees(flange.contact_angle_rad):.0f} deg)")  # fmt: skip
+            f"{flange.vertical_force_kn:.1f} kN at {angle:.0f} deg)")  # fmt: skip
 
 
 def steady_curves(args):
