@@ -274,3 +274,13 @@ def test_the_command_runs_over_a_toml_layout(tmp_path, capsys):
                        str(tmp_path / "other"))  # fmt: skip
     assert code == 2 and "cant_base_mm = 1750 in the file, 1500.0 given" in err
     assert not (tmp_path / "other").exists()
+
+
+@needs_compiler
+def test_icf37_on_two_points_settles_on_the_steady_solution():
+    """The same with a tread and a flange point per wheel (railsym.nonlinear.forces)."""
+    nonlinear = on_profiles("icf37")
+    two = NonlinearVehicle(nonlinear.linear, table=nonlinear.table, creep=nonlinear.law,
+                           contact_smoothing=5e-4, two_point=True)  # fmt: skip
+    assert two.contacts.points == 2
+    assert_settles(two, 40.0)

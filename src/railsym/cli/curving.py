@@ -18,7 +18,13 @@ from ..errors import AnalysisError, InputError
 from ..units import KMH
 from .common import analysis_options, cant_base_of, dry_run, output_folder, output_option
 from .options import add
-from .simulate import _contact_options, base_vehicle, nonlinear_contact
+from .simulate import (
+    _contact_options,
+    base_vehicle,
+    check_two_point,
+    nonlinear_contact,
+    two_point_option,
+)
 
 #: At most this many curves in one sweep (each a Newton continuation: ~0.05-1 s).
 MAX_CURVES = 50
@@ -59,12 +65,7 @@ def curving_contact_options(p):
         f"default {CONTACT_SMOOTHING_MM:g}: lets Newton pass a contact-point jump)",
     )
     p.add_argument("--linear", action="store_true", help="the linear model's K(V) x = F xi")
-    p.add_argument(
-        "--two-point",
-        action="store_true",
-        help="two contact points per wheel, tread and flange, the load shared by each one's "
-        "Hertz spring, the flange's forces in its contact plane (needs profiles)",
-    )
+    two_point_option(p)
 
 
 def _curve_options(p):
@@ -132,18 +133,6 @@ def cmd_curving(args):
             f"R = {first.curve.radius_m:g} m at {first.curve.speed / KMH:g} km/h: {first.reason}"
         )
     return 0
-
-
-def check_two_point(args):
-    """--two-point needs the profiles' flange and the nonlinear contact."""
-    if not getattr(args, "two_point", False):
-        return
-    if getattr(args, "linear", False):
-        raise InputError("--two-point: the linear model (--linear) has one contact per wheel")
-    from .simulate import profiles_of
-
-    if profiles_of(args) is None:
-        raise InputError("--two-point needs wheel and rail profiles (--wheel, --rail, --gauge)")
 
 
 def _curves(args):

@@ -92,6 +92,7 @@ def register(command):
     add(p, "--seed", kind="seed", default=0, help="seed of the synthesised track (default 0)")
     _layout_options(p)
     _contact_options(p)
+    two_point_option(p)
     _integration_options(p)
     add(
         p,
@@ -173,6 +174,25 @@ def _layout_options(p):
     add(p, "--cant-base", kind="millimetres", metavar="MM", help="distance between the rails' "
         "contact points the cant is measured over [mm] (default by --gauge: 1500 standard, "
         "1750 indian-broad; a TOML layout gives its own)")  # fmt: skip
+
+
+def two_point_option(p):
+    p.add_argument(
+        "--two-point",
+        action="store_true",
+        help="two contact points per wheel, tread and flange, the load shared by each one's "
+        "Hertz spring, the flange's forces in its contact plane (needs profiles)",
+    )
+
+
+def check_two_point(args):
+    """--two-point needs the profiles' flange and the nonlinear contact."""
+    if not getattr(args, "two_point", False):
+        return
+    if getattr(args, "linear", False):
+        raise InputError("--two-point: the linear model (--linear) has one contact per wheel")
+    if profiles_of(args) is None:
+        raise InputError("--two-point needs wheel and rail profiles (--wheel, --rail, --gauge)")
 
 
 def _contact_options(p, *, hopf=False):
@@ -353,6 +373,7 @@ def _setup(args):
     """Every input checked: (nonlinear vehicle, speed profiles, track)."""
     from ..nonlinear.simulate import initial_state
 
+    check_two_point(args)
     vehicle = base_vehicle(args)
     speeds = _speeds(args)
     nonlinear = nonlinear_contact(args).on(vehicle)

@@ -185,6 +185,17 @@ class Contacts:
         self._evaluate, self._jacobian = family[law.name]
 
     @property
+    def range_m(self):
+        """(low, high) shift [m] of each wheel's geometry, shape (contacts, 2): where all
+        its points have channels."""
+        per_point = self.geometry.range_m.reshape(self.points, len(self.side), 2)
+        return np.stack([per_point[..., 0].max(axis=0), per_point[..., 1].min(axis=0)], axis=-1)
+
+    def outside(self, shift):
+        """Where a wheel's shift [m] (..., contacts) lies beyond its geometry."""
+        return (shift < self.range_m[:, 0]) | (shift > self.range_m[:, 1])
+
+    @property
     def points(self) -> int:
         """Contact points per wheel (1, or 2 with a tread and a flange point)."""
         return 1 if self.hertz is None else 2

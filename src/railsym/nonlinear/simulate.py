@@ -183,7 +183,7 @@ def _check_within_geometry(vehicle, q, kicked):
     """Refuse a kick that puts the kicked body's wheels past their contact geometry (the
     flange-climb point of the profile tables, or a cone's extent): such a run would stop
     at t = 0 with nothing learnt."""
-    parts, geometry = vehicle.parts, vehicle.contacts.geometry
+    parts, geometry = vehicle.parts, vehicle.contacts
     body = vehicle.coordinates[kicked].rpartition(".")[0]
     wheels = np.flatnonzero(np.asarray(parts.flags["body"]) == body)
     pose, *_ = parts.pose(q)
@@ -425,7 +425,7 @@ def _events(drive):
 
     def edge(t, x):
         shift = _relative_shift(drive, t, x)
-        low, high = drive.vehicle.contacts.geometry.range_m.T
+        low, high = drive.vehicle.contacts.range_m.T
         return float(np.min(np.minimum(shift - low, high - shift)))
 
     for fn, kind in ((lift, "wheel lift"), (edge, "geometry")):
@@ -439,7 +439,7 @@ def _diverged(drive, t, x):
     contact, *_ = drive.vehicle.state(x, float(drive.speed.at(t)), drive.inputs(t))
     loaded = drive.vehicle.contacts.track_stiffness > 0
     lifted = loaded & ~(np.real(contact.normal_unclipped) > 0)
-    low, high = drive.vehicle.contacts.geometry.range_m.T
+    low, high = drive.vehicle.contacts.range_m.T
     shift = _relative_shift(drive, t, x)
     outside = ~((shift >= low) & (shift <= high))
     for k in range(len(loaded)):
@@ -458,7 +458,7 @@ def _describe(drive, kind, t, x):
         k = int(np.argmin(np.where(loaded, np.real(contact.normal_unclipped), np.inf)))
         return Event(float(t), names[k], "wheel lift", "its normal force fell to 0")
     shifts = _relative_shift(drive, t, x)
-    low, high = vehicle.contacts.geometry.range_m.T
+    low, high = vehicle.contacts.range_m.T
     k = int(np.argmin(np.minimum(shifts - low, high - shifts)))
     shift = shifts[k]
     if vehicle.table is None:
