@@ -240,6 +240,14 @@ def _curving():
     alone = best(lambda: [steady_curving(nonlinear, c) for c in curves], repeat=1)
     row("steady curving, 20 radii 3000-200 m, each continued from the last (vs each from "
         "straight track)", sweep, alone, "<= 0.5 s")  # fmt: skip
+    two = NonlinearVehicle(
+        railsym.load("icf37"), table=table, creep="shen-hedrick-elkins", friction=0.4,
+        contact_smoothing=5e-4, two_point=True,
+    )  # fmt: skip
+    steady_curving(two, curve)  # its library built and loaded
+    both = best(lambda: steady_curving(two, curve), repeat=3)
+    row("steady curving on two points per wheel (tread and flange), the same curve (vs one "
+        "point)", both, one, "<= 50 ms")  # fmt: skip
     _dynamic_curving(nonlinear)
 
 
@@ -760,7 +768,7 @@ if __name__ == "__main__":
         print("| what | railsym | baseline | baseline / railsym | target |")
         print("|---|---|---|---|---|")
         _tradeoff()
-    elif sys.argv[1:] in (["contact"], ["nonlinear"], ["bifurcation"]):  # run.py contact
+    elif sys.argv[1:] in (["contact"], ["nonlinear"], ["bifurcation"], ["curving"]):
         print("| what | railsym | baseline | baseline / railsym | target |")
         print("|---|---|---|---|---|")
         if sys.argv[1] == "contact":
@@ -768,6 +776,7 @@ if __name__ == "__main__":
             model = railsym.load_model("icf37")
             _profiles_critical_speed(model, model.default_parameters())
         else:
-            {"nonlinear": _nonlinear, "bifurcation": _bifurcation}[sys.argv[1]]()
+            sections = {"nonlinear": _nonlinear, "bifurcation": _bifurcation, "curving": _curving}
+            sections[sys.argv[1]]()
     else:
         main()

@@ -24,7 +24,7 @@ from .common import (
 )
 from .curving import cant_base_option, curving_contact_options, steady_curves
 from .options import add, count
-from .simulate import nonlinear_contact
+from .simulate import check_two_point, nonlinear_contact
 
 #: The curving objectives (railsym.studies.tradeoff.OBJECTIVES; a test holds them equal).
 OBJECTIVE_NAMES = ("attack", "T_gamma", "Y_over_Q", "sum_Y")
@@ -66,6 +66,7 @@ def register(command):
 def cmd_tradeoff(args):
     from ..studies.tradeoff import check_curving, check_inputs, tradeoff
 
+    check_two_point(args)
     vehicle = load_vehicle(args)
     contact = nonlinear_contact(args)
     given = {
