@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import needs_compiler, vehicle
+from conftest import ROOT, needs_compiler, vehicle
 
 from railsym.contact import contact_table, track_setup
 from railsym.contact.errors import SetupError
@@ -262,3 +262,38 @@ def test_the_other_commands_refuse_two_points_where_they_cannot_be(capsys, tmp_p
     _, err = capsys.readouterr()
     assert code == 2 and err.strip().count("\n") == 0 and "--two-point" in err
     assert not (tmp_path / "out").exists()
+
+
+def test_the_hertz_springs_and_the_two_point_band_are_the_readmes():
+    """Each point's linearised Hertz stiffness 1.5 N0 / delta0 at the static load (the
+    README's 1.46 GN/m on the tread, 0.87 GN/m on the flange root, an approach of about
+    0.06 mm), and the band of shifts where a wheel at its static load stands on both
+    points (5.3 to 5.9 mm: the load moves from tread to flange over 0.6 mm)."""
+    from scipy.optimize import brentq
+
+    readme = (ROOT / "README.md").read_text()
+    two = NonlinearVehicle(vehicle("icf37"), table=table(), creep="linear", two_point=True)
+    contacts = two.contacts
+    tread, flange = contacts.hertz[0]
+    assert f"{tread / 1e9:.2f} GN/m on the tread" in readme
+    assert f"{flange / 1e9:.2f} GN/m on the flange root" in readme
+    load = contacts.static_load[0]
+    assert f"about {1.5 * load / tread * 1e3:.2f} mm" in readme
+
+    def points(shift):  # the left wheel (contact 0) lowered until it carries its load
+        def state(z):
+            pose = np.zeros((1, len(contacts.side), 5))
+            pose[..., 1], pose[..., 2] = shift, z
+            return contacts.evaluate(pose, np.zeros_like(pose), np.array([20.0])).points
+
+        def excess(z):
+            tread, flange = state(z)
+            return tread.normal[0, 0] + flange.normal[0, 0] - load
+
+        tread, flange = state(brentq(excess, -5e-3, 5e-3))
+        return tread.normal[0, 0], flange.normal[0, 0]
+
+    shifts = np.arange(5.0, 6.2, 0.02) * 1e-3
+    both = [y for y in shifts if min(points(y)) > 0]
+    assert f"from {both[0] * 1e3:.1f} to {both[-1] * 1e3:.1f} mm" in readme
+    assert f"over {(both[-1] - both[0]) * 1e3:.1f} mm of shift" in readme
