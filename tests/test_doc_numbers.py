@@ -34,7 +34,7 @@ CLAIMS = [
     ("README.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "300",
                    "--cant-deficiency", "75", "--speed", "70", "--two-point"],
      ["shift +6.77 mm, attack +8.02 mrad, outer Y 32.7 kN Q 69.4 kN Y/Q 0.47 flange (flange "
-      "point Y 32.7 kN Q 69.4 kN at 26 deg)"]),
+      "point Y 32.7 kN Q 69.4 kN at 26 deg)", "13 %"]),
     ("README.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "1000",
                    "--cant-deficiency", "75", "--speed", "100", "--two-point"],
      ["shift +5.84 mm, attack +1.70 mrad, outer Y 11.1 kN Q 67.6 kN Y/Q 0.16 flange (flange "

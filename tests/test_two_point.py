@@ -243,6 +243,22 @@ def test_a_flanging_wheel_reports_both_points_and_their_sums():
     assert lead.wear_number_n == pytest.approx(tread.wear_number_n + flange.wear_number_n)
     assert np.degrees(flange.contact_angle_rad) > 20 > 12 > np.degrees(tread.contact_angle_rad)
     assert not any("track plane" in note for note in result.notes)
+    # FASTSIM checks the flange point's creep forces at its creepages and normal load
+    from railsym.contact.creep_laws import creep_law
+    from railsym.curving.results import FASTSIM_NOTE
+
+    k = [c for c in result.solution.vehicle.parts.contacts].index(lead.contact)
+    patch = result.solution.vehicle.contacts.patch
+    load = flange.vertical_force_kn * 1e3 / np.cos(flange.contact_angle_rad)
+    want = creep_law("fastsim", friction=0.4)(
+        np.array(flange.creepage), load, patch, speed=70 / 3.6, jacobian=False
+    ).force[:, k]
+    np.testing.assert_allclose(np.array(flange.fastsim_creep_force_kn) * 1e3, want, rtol=1e-9)
+    law, fastsim = (
+        np.hypot(*f[:2]) for f in (flange.creep_force_kn, flange.fastsim_creep_force_kn)
+    )
+    said = [n for n in result.notes if n.startswith(f"{result.axles[0].name} outer wheel's flange")]
+    assert len(said) == (abs(fastsim / law - 1) > FASTSIM_NOTE)
 
 
 @pytest.mark.parametrize(

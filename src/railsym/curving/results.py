@@ -48,9 +48,12 @@ class Point:
     creepage: tuple  # xi_x, xi_y [1], spin [1/m]
     creep_force_kn: tuple  # Fx, Fy [kN], Mz [kN m]
     wear_number_n: float
+    #: a flange point's creep forces by FASTSIM at its creepages and load (a check of the
+    #: smooth law's spin terms, where spin is large; the equilibrium takes the law's)
+    fastsim_creep_force_kn: tuple | None = None
 
     def as_dict(self):
-        return {
+        out = {
             "Y_kN": self.lateral_force_kn,
             "Q_kN": self.vertical_force_kn,
             "T_gamma_N": self.wear_number_n,
@@ -62,6 +65,11 @@ class Point:
                 zip(("Fx_kN", "Fy_kN", "Mz_kNm"), self.creep_force_kn, strict=True)
             ),
         }
+        if self.fastsim_creep_force_kn is not None:
+            out["creep_forces_fastsim"] = dict(
+                zip(("Fx_kN", "Fy_kN", "Mz_kNm"), self.fastsim_creep_force_kn, strict=True)
+            )
+        return out
 
 
 @dataclass(frozen=True)
@@ -181,7 +189,7 @@ def curving_result(solution: Solution, *, friction=None) -> Curving:
         notes.append("wheel forces need each axle on its own body: not given")
     elif not loaded:
         notes.append(f"model '{nonlinear.name}' declares no wheel load: no Q, Y/Q or criteria")
-    notes += _steep_contact_notes(out)
+    notes += _steep_contact_notes(out) + _fastsim_notes(out)
     return Curving(
         solution, tuple(out), _bogie_yaw(nonlinear, solution), criteria, mu, tuple(notes)
     )
@@ -207,6 +215,35 @@ def _steep_contact_notes(axles_out):
                 f"{100 * vertical / wheel.vertical_force_kn:.2g} % of Q) and reads the friction "
                 f"limit at Q rather than at the normal load ({100 / np.cos(gamma) - 100:.2g} % "
                 "more): its Y, Q and Y/Q are uncertain by as much (railsym.nonlinear.forces)"
+            )
+    return notes
+
+
+#: A flange point's FASTSIM creep force differing from the law's by more than this
+#: (relative, in magnitude) is said in a note.
+FASTSIM_NOTE = 0.05
+
+
+def _fastsim_notes(axles_out):
+    """Where FASTSIM's creep force at a loaded flange point's creepages (its spin large)
+    differs from the smooth law's, which the equilibrium takes."""
+    notes = []
+    for axle in axles_out:
+        for wheel in axle.wheels.values():
+            flange = wheel.points.get("flange")
+            if flange is None or flange.fastsim_creep_force_kn is None:
+                continue
+            law, fastsim = (
+                np.hypot(*f[:2]) for f in (flange.creep_force_kn, flange.fastsim_creep_force_kn)
+            )
+            if not (flange.vertical_force_kn > 0 and abs(fastsim / law - 1) > FASTSIM_NOTE):
+                continue
+            (fx, fy, _), (gx, gy, _) = flange.fastsim_creep_force_kn, flange.creep_force_kn
+            notes.append(
+                f"{axle.name} {wheel.side} wheel's flange point (spin {flange.creepage[2]:.3g} "
+                f"1/m): FASTSIM at its creepages gives Fx {fx:.3g} kN, Fy {fy:.3g} kN against "
+                f"the creep law's {gx:.3g} and {gy:.3g} kN ({100 * (fastsim / law - 1):+.2g} % in "
+                "magnitude); the equilibrium takes the law's"
             )
     return notes
 
@@ -244,6 +281,7 @@ def _wheel_forces(nonlinear, solution):
     contact, _ = problem.contact(solution.q, solution.fraction)
     names, side = nonlinear.parts.contacts, nonlinear.contacts.side
     outer_side = -solution.curve.sign
+    checked = _fastsim_flange(nonlinear, contact, problem.at(solution.fraction)[0])
     out = {}
     for axle, pair in axles(nonlinear).items():
         out[axle] = {}
@@ -252,13 +290,35 @@ def _wheel_forces(nonlinear, solution):
             points = {}
             if contact.points:
                 tread, flange = contact.points
-                points = {"tread": _point(tread, k, side[k]), "flange": _point(flange, k, side[k])}
+                fastsim = None if checked is None else tuple(checked[:, k] * 1e-3)
+                points = {
+                    "tread": _point(tread, k, side[k]),
+                    "flange": replace(_point(flange, k, side[k]), fastsim_creep_force_kn=fastsim),
+                }
             wheel = _point(contact, k, side[k])
             if points:  # the wheel's wear is its points' together
                 wear = sum(p.wear_number_n for p in points.values())
                 wheel = replace(wheel, wear_number_n=wear)
             out[axle][where] = Wheel(**wheel.__dict__, side=where, contact=names[k], points=points)
     return out
+
+
+def _fastsim_flange(nonlinear, contact, speed):
+    """FASTSIM's (Fx, Fy, Mz) [N] (3, contacts) at the flange points' creepages and normal
+    loads (N / cos(gamma)), with the law's friction; None without flange points or for a
+    law that does not saturate (Kalker's linear)."""
+    from ..contact.creep_laws import creep_law
+
+    friction = getattr(nonlinear.law, "values", {}).get("friction")
+    if not contact.points or friction is None:
+        return None
+    flange = contact.points[1]
+    load = np.real(flange.normal) / np.cos(np.real(flange.contact_angle))
+    law = creep_law("fastsim", friction=friction)
+    found = law(
+        np.real(flange.creepage), load, nonlinear.contacts.patch, speed=speed, jacobian=False
+    )
+    return found.force
 
 
 def _point(state, k, side) -> Point:
