@@ -130,6 +130,13 @@ def test_two_point_contact_reports_each_wheels_points(capsys, tmp_path):
     assert set(wheel["points"]) == {"tread", "flange"}
     total = sum(p["Q_kN"] for p in wheel["points"].values())
     assert wheel["Q_kN"] == pytest.approx(total)
+    import csv
+
+    rows = list(csv.DictReader((tmp_path / "curving.csv").read_text().splitlines()))
+    lead = next(r for r in rows if r["axle"] == "front_leading_wheelset" and r["side"] == "outer")
+    assert float(lead["flange_point_Q_kN"]) == pytest.approx(
+        wheel["points"]["flange"]["Q_kN"], 1e-4
+    )
 
 
 @pytest.mark.parametrize(

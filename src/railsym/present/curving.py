@@ -75,6 +75,7 @@ COLUMNS = (
     "radius_m", "direction", "cant_mm", "cant_deficiency_mm", "speed_km_h", "converged",
     "axle", "lateral_shift_mm", "angle_of_attack_mrad", "sum_Y_kN", "side", "Y_kN", "Q_kN",
     "Y_over_Q", "T_gamma_N", "contact_angle_rad", "flange_contact",
+    "flange_point_Y_kN", "flange_point_Q_kN", "flange_point_contact_angle_rad",
 )  # fmt: skip
 
 
@@ -93,12 +94,21 @@ def table_csv(results) -> str:
             middle = [axle["name"], f"{axle['lateral_shift_mm']:.4f}",
                       f"{axle['angle_of_attack_mrad']:.4f}", _number(axle["sum_Y_kN"])]  # fmt: skip
             for side, w in axle["wheels"].items() or [("", None)]:
-                tail = ["", "", "", "", "", "", ""] if w is None else [
+                tail = [""] * 10 if w is None else [
                     side, _number(w["Y_kN"]), _number(w["Q_kN"]), _number(w["Y_over_Q"]),
                     _number(w["T_gamma_N"]), _number(w["contact_angle_rad"]), w["flange_contact"],
+                    *_flange_point(w),
                 ]  # fmt: skip
                 writer.writerow(head + middle + tail)
     return out.getvalue()
+
+
+def _flange_point(wheel):
+    """A two-point wheel's flange point (Y, Q, contact angle); blanks for one point."""
+    flange = wheel.get("points", {}).get("flange")
+    if flange is None:
+        return ["", "", ""]
+    return [_number(flange[k]) for k in ("Y_kN", "Q_kN", "contact_angle_rad")]
 
 
 def _number(value):
