@@ -15,7 +15,7 @@ of N0 J(0)' e_Z, the load's vertical part.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 
 import numpy as np
 
@@ -130,6 +130,14 @@ class Contact:
             contact_smoothing=self.smoothing,
             two_point=self.two_point,
         )
+
+    def key(self) -> dict:
+        """The contact's settings as a study's digest holds them: one point per wheel is
+        left unsaid (the digest earlier versions wrote)."""
+        settings = asdict(self)
+        if not settings["two_point"]:
+            del settings["two_point"]
+        return settings
 
     def with_quantity(self, name, value):
         """This contact with friction, inclination or flange_back at `value`."""

@@ -8,7 +8,7 @@ number.
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 from ..nonlinear.system import Contact
 from .tables import Column
@@ -53,7 +53,7 @@ class CurvingRows:
         return self.base.speed_range
 
     def _settings(self):
-        contact = None if self.contact is None else asdict(self.contact)
+        contact = None if self.contact is None else self.contact.key()
         return {"curves": [curve_words(c) for c in self.curves], "contact": contact}
 
     def key(self) -> dict:

@@ -215,7 +215,7 @@ class FoldRows:
     def key(self) -> dict:
         """What fixes the rows beyond the design (in the study's digest): the settings,
         not their wording."""
-        return {"nonlinear": {"contact": asdict(self.contact), "search": asdict(self.how)}}
+        return {"nonlinear": {"contact": self.contact.key(), "search": asdict(self.how)}}
 
     def describe(self) -> dict:
         """The study record's account of the rows (study.json)."""
