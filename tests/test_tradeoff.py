@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import needs_compiler
 from scipy.optimize import brentq
 
 import railsym
@@ -368,3 +369,143 @@ def test_a_two_parameter_front_is_refined_until_a_dense_grid_does_not_dominate_i
     refined = tradeoff(wheelset, **common)
     assert refined.front and dominated(refined.front) == 0
     assert any("refined" in note for note in refined.notes)
+
+
+# -- the nonlinear critical speed -------------------------------------------------------
+
+#: The fold's contact as `railsym study --nonlinear` takes it on the restrained wheelset
+#: (S1002/60E1 at 1435 mm, linear creep, the table smoothed over 0.1 mm).
+FOLD = Contact(profiles=Profiles("S1002", "60E1", "standard"), creep="linear", friction=None,
+               surface=None, smoothing=1e-4)  # fmt: skip
+YAW = {"restraint_yaw_stiffness": (0.5, 2.0)}
+#: 5 to 700 km/h: the two stiffest yaw restraints have no Hopf point in it.
+FOLD_SPEEDS = (5 * KMH, 700 * KMH)
+
+
+@pytest.fixture(scope="module")
+def folded(wheelset):
+    """Five yaw restraints, the nonlinear critical speed against the curving's attack."""
+    return tradeoff(wheelset, vary=YAW, points=5, curves=[CURVE], contact=PROFILES,
+                    objective="attack", speed_range=FOLD_SPEEDS, nonlinear=FOLD)  # fmt: skip
+
+
+@needs_compiler
+def test_the_nonlinear_critical_speed_is_each_designs_fold(wheelset, folded):
+    """The current set's is the fold of its whole branch from the Hopf point (110 orbits,
+    tests/test_bifurcation.py) to 0.1 %; each design's is the fold of its own vehicle
+    (the restraint scaled), rising with the restraint, where the attack falls: so the
+    stiffest design that states one is the front; the two without a Hopf point in the
+    range are missing with the reason and on no front; the curving is the linear
+    trade-off's."""
+    from test_bifurcation import smoothed_branch
+
+    rows = folded.rows
+    current = folded.current
+    branch = smoothed_branch().nonlinear_critical_speed() / KMH
+    assert current.critical_speed_km_h == pytest.approx(branch, rel=1e-3)
+    stated = [r for r in rows if r.critical_speed_km_h is not None]
+    assert len(stated) == 3 and stated[-1] is current
+    for r in stated:
+        own = railsym.nonlinear_critical_speed(FOLD.on(wheelset.scaled(r.factors)),
+                                               method="fold", speed_range=FOLD_SPEEDS)  # fmt: skip
+        fold = own.as_dict()["nonlinear_critical_speed_km_h"]
+        assert r.critical_speed_km_h == pytest.approx(fold)
+        assert r.fold["status"] == "stated" and r.fold["hopf_speed_km_h"] > r.critical_speed_km_h
+    assert np.all(np.diff([r.critical_speed_km_h for r in stated]) > 5)
+    assert np.all(np.diff([r.objective for r in rows]) < 0)
+    assert [r.dominated for r in rows] == [True, True, False, None, None]
+    for r in rows[3:]:
+        assert r.missing.startswith("nonlinear critical speed: no Hopf point")
+        assert r.fold["status"] == "no Hopf point" and r.objective is not None
+    linear = tradeoff(wheelset, vary=YAW, points=5, curves=[CURVE], contact=PROFILES,
+                      objective="attack", speed_range=FOLD_SPEEDS)  # fmt: skip
+    assert [r.objective for r in rows] == [r.objective for r in linear.rows]
+    assert [r.critical_speed_km_h for r in linear.rows] != [r.critical_speed_km_h for r in rows]
+
+
+@needs_compiler
+def test_a_nonlinear_trade_off_says_which_critical_speed_it_is(folded):
+    """In its record, its table and its figure's axis; the fold's row beside."""
+    import csv
+    import io
+
+    from railsym.present.tradeoff import figure, table_csv
+
+    said = folded.as_dict()
+    assert "nonlinear_critical_speed_km_h" in said["objectives"]
+    assert "linear_critical_speed_km_h" not in said["objectives"]
+    assert [r["nonlinear_critical_speed_km_h"] for r in said["rows"]][:3] == pytest.approx(
+        [r.critical_speed_km_h for r in folded.rows[:3]]
+    )
+    assert said["fold"]["contact"]["smoothing"] == 1e-4 and "fold" in said["rows"][0]
+    table = list(csv.DictReader(io.StringIO(table_csv(folded))))
+    assert "linear_critical_speed_km_h" not in table[0]
+    assert [r["nonlinear_critical_speed_km_h"] for r in table][3:] == ["", ""]
+    assert [r["fold_status"] for r in table] == ["stated"] * 3 + ["no Hopf point"] * 2
+    assert table[3]["missing"].startswith("nonlinear critical speed: no Hopf point")
+    axis = figure(folded, units={}, title="t").axes[0].get_xlabel()
+    assert axis.startswith("nonlinear critical speed (fold from a ramp's cycle) [km/h]")
+
+
+@needs_compiler
+def test_nonlinear_designs_on_worker_processes_are_the_same(wheelset, folded):
+    again = tradeoff(wheelset, vary=YAW, points=5, curves=[CURVE], contact=PROFILES,
+                     objective="attack", speed_range=FOLD_SPEEDS, nonlinear=FOLD,
+                     workers=2)  # fmt: skip
+    assert again.as_dict() == folded.as_dict()
+
+
+@pytest.mark.parametrize(
+    ("nonlinear", "message"),
+    [
+        (
+            Contact(profiles=None, creep="linear", friction=None, surface=None, smoothing=0.0),
+            "needs a Contact on profiles",
+        ),  # fmt: skip
+        ("S1002", "needs a Contact on profiles"),
+    ],
+)
+def test_a_nonlinear_critical_speed_off_profiles_is_refused(wheelset, nonlinear, message):
+    with pytest.raises(ParameterError, match=message):
+        tradeoff(wheelset, vary=YAW, points=3, curves=[CURVE], nonlinear=nonlinear)
+
+
+@needs_compiler
+def test_the_command_states_the_nonlinear_critical_speed(capsys, tmp_path, folded):
+    import json
+
+    argv = ["--model", "wheelset_restrained", "--wheel", "S1002", "--rail", "60E1", "--gauge",
+            "standard", "--creep-law", "linear", "--contact-smoothing", "0", "--objective",
+            "attack", "--curve", "R=1000,cant=0,speed=72", "--vary",
+            "restraint_yaw_stiffness=0.5:2x", "--points", "5", "--speed-range", "5", "700",
+            "--nonlinear", "--no-plots", "--output", str(tmp_path)]  # fmt: skip
+    code, out, err = _cli(capsys, *argv)
+    assert code == 0, err
+    assert "nonlinear critical speed (fold from a ramp's cycle) (higher); front: 1 of 5" in out
+    assert "smoothed over 0.1 mm" in out and "163.6 km/h" in out
+    record = json.loads((tmp_path / "tradeoff.json").read_text())
+    assert record["rows"] == folded.as_dict()["rows"]
+
+
+_CONE = ["--model", "wheelset_restrained", "--creep-law", "linear", "--vary",
+         f"{STIFFNESS}=0.5:2x"]  # fmt: skip
+_COACH = ["--model", "icf37", "--wheel", "S1002", "--rail", "60E1", "--gauge", "standard",
+          "--nonlinear", "--vary", "primary_longitudinal_stiffness=0.5:2x"]  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        ([*_CONE, "--nonlinear"], "tradeoff --nonlinear needs the profiles"),
+        ([*_CONE, "--kick", "3mm"], "--kick has no effect without --nonlinear"),
+        ([*_CONE, "--ramp-rate", "2"], "--ramp-rate has no effect without --nonlinear"),
+        ([*_COACH, "--amplitude", "2"], "--amplitude has no effect"),
+        ([*_COACH, "--creep-law", "polach"], "not differentiable at zero creepage"),
+    ],
+)
+def test_the_commands_nonlinear_options_are_refused_in_one_line(capsys, tmp_path, argv, message):
+    code, _, err = _cli(capsys, *argv, "--curve", "R=1000,cant=0,speed=72", "--output",
+                        str(tmp_path / "out"))  # fmt: skip
+    said = [line for line in err.splitlines() if not line.startswith("railsym: cannot compile")]
+    assert code == 2 and message in err and len(said) == 1, err  # (no compiler: said once)
+    assert not (tmp_path / "out").exists()

@@ -162,8 +162,6 @@ NONLINEAR_STUDY_OPTIONS = (
 
 def nonlinear_study_options(p):
     """--nonlinear and its contact and search options (railsym.studies.nonlinear.FoldRows)."""
-    from ..hunting.fold import Search
-    from ..units import KMH
     from .bifurcation import CONTACT_SMOOTHING_MM
     from .simulate import _contact_options
 
@@ -185,6 +183,14 @@ def nonlinear_study_options(p):
         help="with --nonlinear: half-width [mm] the contact table is smoothed over, 0 to 5 "
         f"(default {CONTACT_SMOOTHING_MM:g}, as railsym bifurcation)",
     )
+    fold_search_options(p)
+
+
+def fold_search_options(p):
+    """--kick and --ramp-rate: how the fold is searched for (railsym.hunting.fold.Search)."""
+    from ..hunting.fold import Search
+    from ..units import KMH
+
     search = Search()
     add(
         p,
@@ -201,6 +207,25 @@ def nonlinear_study_options(p):
         help="with --nonlinear: the ramp's deceleration [km/h per s] before the fold is "
         f"followed from its cycle (default {search.rate / KMH:g})",
     )
+
+
+def fold_search(args):
+    """The Search of --ramp-rate and --kick."""
+    from ..hunting.fold import Search
+    from ..units import KMH
+
+    return Search.given(rate=args.ramp_rate * KMH, kick=args.kick)
+
+
+def require_profiles(contact, command):
+    """The nonlinear critical speed of a study's rows is the fold of the flange-bounded
+    cycles: refused on the linear model's cone."""
+    if contact.profiles is None:
+        raise InputError(
+            f"{command} --nonlinear needs the profiles (--wheel, --rail and --gauge): the speed "
+            "it states is the fold of the flange-bounded cycles; on the linear model's cone use "
+            "sweep --nonlinear or critical-speed --nonlinear"
+        )
 
 
 def worker_options(p, *, when=""):
@@ -344,25 +369,18 @@ def _lowest_text(least, nonlinear):
 def _fold_rows(args):
     """(vehicle, FoldRows) of study --nonlinear's options, the base set's nonlinear
     vehicle built once so that what no row could run is refused before any row."""
-    from ..hunting.fold import Search
     from ..hunting.hopf import ContinuationError, require_jacobian
     from ..studies.nonlinear import FoldRows
-    from ..units import KMH
     from .simulate import base_vehicle, nonlinear_contact
 
     vehicle = base_vehicle(args)
     contact = nonlinear_contact(args)
-    if contact.profiles is None:
-        raise InputError(
-            "study --nonlinear needs the profiles (--wheel, --rail and --gauge): the speed it "
-            "states is the fold of the flange-bounded cycles; on the linear model's cone use "
-            "sweep --nonlinear or critical-speed --nonlinear"
-        )
+    require_profiles(contact, "study")
     try:
         require_jacobian(contact.on(vehicle))
     except ContinuationError as exc:
         raise InputError(str(exc)) from None
-    how = Search.given(rate=args.ramp_rate * KMH, kick=args.kick)
+    how = fold_search(args)
     return vehicle, FoldRows(contact=contact, speed_range=tuple(args.speed_range), how=how)
 
 

@@ -1,19 +1,25 @@
-"""The tradeoff command: the linear critical speed on straight track against a curving
-objective over designs that scale named parameters, and its Pareto front
-(railsym.studies.tradeoff), as a table, JSON and a figure.
+"""The tradeoff command: the critical speed on straight track (the linear one, or with
+--nonlinear the nonlinear one) against a curving objective over designs that scale named
+parameters, and its Pareto front (railsym.studies.tradeoff), as a table, JSON and a
+figure.
 
-With profiles (--wheel, --rail) the critical speed is the linear model's with its
-contact from them (as `railsym critical-speed` takes them, at --amplitude) and the curves
-are run on their contact tables (as `railsym curving`); without, both on the model's
-cone. Every input, the curves and the varied parameters' scaled ends included, is
-checked before anything runs or is written.
+With profiles (--wheel, --rail) the linear critical speed is the linear model's with
+its contact from them (as `railsym critical-speed` takes them, at --amplitude) and the
+curves are run on their contact tables (as `railsym curving`); without, both on the
+model's cone. With --nonlinear the critical speed is the fold from a ramp's cycle as
+`railsym study --nonlinear` states it (its table smoothed over its default 0.1 mm), and
+both it and the curves take the vehicle with its typed contact values, as those commands
+do. Every input, the curves and the varied parameters' scaled ends included, is checked
+before anything runs or is written.
 """
 
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 
 from ..errors import InputError
+from .bifurcation import CONTACT_SMOOTHING_MM
 from .common import (
     analysis_options,
     dry_run,
@@ -23,8 +29,9 @@ from .common import (
     range_option,
 )
 from .curving import cant_base_option, curving_contact_options, steady_curves
-from .options import add, count
-from .simulate import nonlinear_contact
+from .options import add, count, refuse_unused
+from .simulate import base_vehicle, nonlinear_contact
+from .studies import fold_search, fold_search_options, require_profiles
 
 #: The curving objectives (railsym.studies.tradeoff.OBJECTIVES; a test holds them equal).
 OBJECTIVE_NAMES = ("attack", "T_gamma", "Y_over_Q", "sum_Y")
@@ -35,10 +42,11 @@ MAX_POINTS = 2000
 def register(command):
     p = command(
         "tradeoff",
-        "the stability-curving trade-off: the linear critical speed (maximised) against a "
-        "curving objective in the named curves (minimised) over designs scaling the --vary "
-        "parameters (one: a geometric sweep; more: a Latin hypercube), the Pareto front, the "
-        "current set marked; a table, JSON and a figure",
+        "the stability-curving trade-off: the linear critical speed, or with --nonlinear the "
+        "nonlinear one (maximised), against a curving objective in the named curves "
+        "(minimised) over designs scaling the --vary parameters (one: a geometric sweep; "
+        "more: a Latin hypercube), the Pareto front, the current set marked; a table, JSON "
+        "and a figure",
         cmd_tradeoff,
     )
     analysis_options(p)
@@ -59,6 +67,13 @@ def register(command):
     range_option(p, default=(5.0, 600.0))
     cant_base_option(p)
     curving_contact_options(p)
+    p.add_argument("--nonlinear", action="store_true", help="the nonlinear critical speed "
+                   "instead of the linear one (needs --wheel, --rail, --gauge): the fold of the "
+                   "large stable cycles found from a ramp's cycle, as study --nonlinear states "
+                   "it, from the Hopf point in --speed-range, on the profiles and creep law of "
+                   f"the curves with the table smoothed over {CONTACT_SMOOTHING_MM:g} mm; "
+                   "seconds a design")  # fmt: skip
+    fold_search_options(p)
     p.add_argument("--no-plots", action="store_true", help="write no figure")
     output_option(p)
 
@@ -66,7 +81,7 @@ def register(command):
 def cmd_tradeoff(args):
     from ..studies.tradeoff import check_curving, check_inputs, tradeoff
 
-    vehicle = load_vehicle(args)
+    vehicle, fold = _stability(args)
     contact = nonlinear_contact(args)
     given = {
         "vary": _vary(args, vehicle),
@@ -74,12 +89,13 @@ def cmd_tradeoff(args):
         "curves": steady_curves(args),
         "objective": args.objective,
     }
-    check_inputs(vehicle, contact=contact, **given)
+    check_inputs(vehicle, contact=contact, nonlinear=fold, **given)
     check_curving(vehicle, given["curves"], contact=contact, linear=args.linear)
     if dry_run(args):
         return 0
     found = tradeoff(vehicle, contact=contact, speed_range=tuple(args.speed_range),
-                     seed=args.seed, linear=args.linear, workers=args.workers, **given)  # fmt: skip
+                     seed=args.seed, linear=args.linear, workers=args.workers, nonlinear=fold,
+                     search=fold and fold_search(args), **given)  # fmt: skip
     units = {n: vehicle.model.spec(n).unit for n in found.vary}
     files = _write(args, found, units, contact.words())
     if args.json:
@@ -88,6 +104,21 @@ def cmd_tradeoff(args):
     else:
         print("\n".join([*_lines(found, units), *map(str, files)]))
     return 0
+
+
+def _stability(args):
+    """(the vehicle, the nonlinear critical speed's contact or None): with --nonlinear the
+    vehicle with its typed contact values (the fold and the curving follow the tables at
+    every shift, as study --nonlinear and curving take it) and the curves' profiles and
+    creep law smoothed as study --nonlinear smooths them; else the linear one's vehicle."""
+    if not args.nonlinear:
+        for option in ("--kick", "--ramp-rate"):
+            refuse_unused(args, option, "without --nonlinear")
+        return load_vehicle(args), None
+    vehicle = base_vehicle(args)
+    contact = nonlinear_contact(args)
+    require_profiles(contact, "tradeoff")
+    return vehicle, replace(contact, smoothing=CONTACT_SMOOTHING_MM * 1e-3)
 
 
 def _vary(args, vehicle):
@@ -126,8 +157,11 @@ def _lines(found, units):
     from ..studies.tradeoff import OBJECTIVES
 
     _, words, unit = OBJECTIVES[found.objective]
-    lines = [f"{found.method} curving; objective: {words} [{unit}] (lower), linear critical "
-             f"speed (higher); front: {len(found.front)} of {len(found.rows)} designs"]  # fmt: skip
+    lines = [f"{found.method} curving; objective: {words} [{unit}] (lower), "
+             f"{found.critical_words} (higher); front: {len(found.front)} of {len(found.rows)} "
+             "designs"]  # fmt: skip
+    if found.fold is not None:
+        lines.append(f"nonlinear critical speed on {found.fold['contact_words']}")
     for r in found.front:
         mark = "  <- current set" if r.current else ""
         lines.append(f"  {value_text(r, units)}: {r.critical_speed_km_h:.1f} km/h, "

@@ -1,5 +1,6 @@
 """The stability-curving trade-off drawn and tabled (railsym.studies.tradeoff): each
-design a point, linear critical speed across and the curving objective up, the front
+design a point, its critical speed (linear or nonlinear, as the axis says) across and
+the curving objective up, the front
 joined and labelled with its parameter values, the dominated designs faded, the current
 set marked; a design without both values is counted in the note, not drawn."""
 
@@ -41,13 +42,15 @@ def figure(found, *, units, title):
     if not current.missing:
         ax.plot(current.critical_speed_km_h, current.objective, "*", color="C3", ms=16,
                 label="current set" + ("" if current.dominated else " (on the front)"))  # fmt: skip
-    ax.set_xlabel("linear critical speed [km/h] (higher is better)")
+    ax.set_xlabel(f"{found.critical_words} [km/h] (higher is better)")
     ax.set_ylabel(f"{words} [{unit}], worst over the curves (lower is better)")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     curves = "; ".join(curve_words(c) for c in found.curves)
     labels = ", ".join(f"{n} [{units.get(n, '')}]" for n in names)
     note = f"{found.method} curving on {curves}\nfront points labelled with {labels}"
+    if found.fold is not None:
+        note += f"\nnonlinear critical speed on {found.fold['contact_words']}"
     left = len(found.rows) - len(drawn)
     if left:
         note += f"\n{left} of {len(found.rows)} designs lack a value and are not drawn"
@@ -70,25 +73,39 @@ def _labelled(front, most=8):
     return [front[k] for k in picked]
 
 
+#: With the nonlinear critical speed, the fold's columns (studies.nonlinear.FoldRows)
+#: after the curves': its linear model's, the Hopf point, the search's verdict.
+FOLD_COLUMNS = ("linear_critical_speed_zero_amplitude_km_h", "hopf_speed_km_h", "status")
+
+
 def table_csv(found) -> str:
-    """One row per design: its factors and values, both objectives, each curve's, and
-    whether it is dominated (empty where a value is missing, with the reason)."""
+    """One row per design: its factors and values, both objectives (the critical speed
+    named linear or nonlinear), each curve's, whether it is dominated, and with the
+    nonlinear critical speed the fold's columns (empty where a value is missing, with
+    the reason)."""
     names = list(found.vary)
     curve_columns = ["attack_mrad", "T_gamma_N", "Y_over_Q", "sum_Y_kN", "flange_contact"]
+    fold = FOLD_COLUMNS if found.fold is not None else ()
     header = [f"{n}_factor" for n in names] + names
-    header += ["linear_critical_speed_km_h", f"{found.objective}_worst", "current", "dominated"]
+    header += [f"{found.critical}_critical_speed_km_h", f"{found.objective}_worst", "current",
+               "dominated"]  # fmt: skip
     header += [f"curve{k + 1}_{c}" for k in range(len(found.curves)) for c in curve_columns]
+    header += [f"fold_{c}" for c in fold]
     out = io.StringIO()
     writer = csv.writer(out, lineterminator="\n")
     writer.writerow([*header, "missing"])
     for r in found.rows:
         cells = [r.factors[n] for n in names] + [r.values[n] for n in names]
         cells += [r.critical_speed_km_h, r.objective, r.current, r.dominated]
-        for c in r.curves:
-            d = c.as_dict()
-            cells += [d[k] for k in curve_columns]
+        cells += [x for c in r.curves for x in _curve_cells(c, curve_columns)]
+        cells += [r.fold[c] for c in fold]
         writer.writerow([_cell(x) for x in cells] + [r.missing])
     return out.getvalue()
+
+
+def _curve_cells(curve, columns):
+    d = curve.as_dict()
+    return [d[k] for k in columns]
 
 
 def _cell(x):

@@ -1,16 +1,21 @@
-"""The stability-curving trade-off (railsym issue 33): the linear critical speed on
-straight track against a curving objective, over designs that scale named parameters.
+"""The stability-curving trade-off (railsym issue 33): the critical speed on straight
+track (the linear one, or where asked the nonlinear one) against a curving objective,
+over designs that scale named parameters.
 
 A design is a set of factors on the varied parameters: with one parameter a geometric
 sweep of `points` factors, with more a Latin hypercube of `points` designs, uniform in
 the factors' logarithms (scipy.stats.qmc); the current set (every factor 1) is always
-one of them. Per design: the linear critical speed (railsym.critical_speed, maximised)
-and, per named curve, the steady curving answer (railsym.curving: the nonlinear
+one of them. Per design: the critical speed (maximised), the linear one
+(railsym.critical_speed) or with `nonlinear` the fold of the large stable cycles found
+from a ramp's cycle, as `railsym study --nonlinear` states it (studies.nonlinear.FoldRows:
+a design whose fold is not stated, or whose linear model has no Hopf point in the speed
+range, has none), and, per named curve, the steady curving answer (railsym.curving: the nonlinear
 equilibrium, or with `linear` K(V) q = F xi) summarised as the largest angle of attack,
 T gamma, |Y/Q| and |sum Y| over axles and wheels and whether any wheel flanges; the
 curving objective is the chosen one's worst over the curves (minimised). A value that
 cannot be stated (a curve without a converged equilibrium, a vehicle stable or
-unstable over the whole speed range, a model without wheel loads for Y/Q) is missing,
+unstable over the whole speed range, a fold not stated, a model without wheel loads for
+Y/Q) is missing,
 with the reason, never a number; such a design is on no front, and the front is said
 to be among the designs that have both values.
 
@@ -29,10 +34,12 @@ from ..curving.curve import SteadyCurve
 from ..curving.results import curving_result
 from ..curving.steady import CurvingProblem, linear_curving, rigid_track_values, steady_curving
 from ..errors import ParameterError
+from ..hunting.fold import Search
+from ..hunting.hopf import ContinuationError, require_jacobian
 from ..linear.stability import check_range, critical_speed
 from ..nonlinear.system import Contact, NonlinearVehicle
 from ..units import KMH
-from .nonlinear import refuse_table_parameters
+from .nonlinear import FoldRows, refuse_table_parameters
 from .study import _remote_row, executor
 
 #: The curving objectives: the CurveObjectives field, the words and the unit.
@@ -44,6 +51,11 @@ OBJECTIVES = {
 }
 #: Each objective's sense: the critical speed is raised, the curving objective lowered.
 SENSES = {"max": 1.0, "min": -1.0}
+#: Which critical speed a trade-off raises, in words (its rows' key: <name>_critical_speed).
+CRITICAL_SPEEDS = {
+    "linear": "linear critical speed",
+    "nonlinear": "nonlinear critical speed (fold from a ramp's cycle)",
+}
 #: Designs of one trade-off, and curves per design: each design is a critical-speed
 #: search and a steady curving solve per curve (about 0.5 s for icf37 on profiles).
 MAX_DESIGNS = 2000
@@ -150,33 +162,48 @@ def pareto_front(values, senses) -> np.ndarray:
 @dataclass(frozen=True)
 class DesignRows:
     """What a design computes (picklable: a worker process runs it on the vehicle it
-    rebuilds): the linear critical speed over `speed_range` [m/s] and CurveObjectives
-    on each curve, of the vehicle scaled by the row's factors."""
+    rebuilds): the critical speed, the linear one over `speed_range` [m/s] or with
+    `fold` (studies.nonlinear.FoldRows) the nonlinear one, and CurveObjectives on each
+    curve, of the vehicle scaled by the row's factors."""
 
     curves: tuple
     contact: Contact | None = None
     table: object = None
     linear: bool = False
     speed_range: tuple = SPEED_RANGE
+    fold: FoldRows | None = None
 
     def __call__(self, vehicle, factors) -> dict:
         design = vehicle.scaled(factors) if factors else vehicle
-        found = critical_speed(design, speed_range=self.speed_range, kinds=False)
+        curves = curving_objectives(
+            design, self.curves, contact=self.contact, linear=self.linear, table=self.table
+        )
+        return {**self.stability(design), "curves": curves}
+
+    def stability(self, design) -> dict:
+        """The design's critical speed [m/s] (None where it cannot be stated), its
+        status and the reason; with `fold` its row (FoldRows' columns) as well."""
+        if self.fold is None:
+            found = critical_speed(design, speed_range=self.speed_range, kinds=False)
+            return {"critical_speed": found.critical_speed, "status": found.status,
+                    "reason": "", "fold": None}  # fmt: skip
+        said = self.fold(design, {})
+        stated = said["status"] == "stated" and said["nonlinear_critical_speed_km_h"] is not None
         return {
-            "critical_speed": found.critical_speed,
-            "status": found.status,
-            "curves": curving_objectives(
-                design, self.curves, contact=self.contact, linear=self.linear, table=self.table
-            ),
+            "critical_speed": said["nonlinear_critical_speed_km_h"] * KMH if stated else None,
+            "status": said["status"],
+            "reason": "" if stated else said["reason"],
+            "fold": said,
         }
 
 
 @dataclass(frozen=True)
 class Design:
-    """One design: its factors and parameter values, the linear critical speed [km/h]
-    or None with `status`, the curves' objectives, the curving objective (the worst over
-    the curves) or None with `missing`, and whether it is dominated (None: on no front
-    for want of a value)."""
+    """One design: its factors and parameter values, the critical speed [km/h] (the
+    trade-off's: linear or nonlinear) or None with `status`, the curves' objectives, the
+    curving objective (the worst over the curves) or None with `missing`, whether it is
+    dominated (None: on no front for want of a value), and with the nonlinear critical
+    speed the fold's row (studies.nonlinear.FoldRows: the Hopf point, the ramp, ...)."""
 
     factors: dict
     values: dict
@@ -187,12 +214,14 @@ class Design:
     missing: str
     current: bool
     dominated: bool | None = None
+    fold: dict | None = None
 
-    def as_dict(self):
-        return {
+    def as_dict(self, critical="linear"):
+        """The design's record; `critical` names its critical speed (CRITICAL_SPEEDS)."""
+        out = {
             "factors": self.factors,
             "values": self.values,
-            "linear_critical_speed_km_h": self.critical_speed_km_h,
+            f"{critical}_critical_speed_km_h": self.critical_speed_km_h,
             "critical_speed_status": self.status,
             "objective": self.objective,
             "missing": self.missing or None,
@@ -200,12 +229,15 @@ class Design:
             "dominated": self.dominated,
             "curves": [c.as_dict() for c in self.curves],
         }
+        return out if self.fold is None else out | {"fold": self.fold}
 
 
 @dataclass(frozen=True)
 class Tradeoff:
     """The designs of a trade-off (rows; the current set's `current`), which are on the
-    front, and the notes that say what the front leaves out."""
+    front, and the notes that say what the front leaves out; `critical` which critical
+    speed it raises (CRITICAL_SPEEDS), with the nonlinear one the fold's settings
+    (FoldRows.describe)."""
 
     model: str
     parameter_set: str
@@ -215,6 +247,13 @@ class Tradeoff:
     method: str
     rows: tuple
     notes: tuple
+    critical: str = "linear"
+    fold: dict | None = None
+
+    @property
+    def critical_words(self):
+        """'linear critical speed', or the nonlinear one's words with its method."""
+        return CRITICAL_SPEEDS[self.critical]
 
     @property
     def front(self):
@@ -241,20 +280,21 @@ class Tradeoff:
 
     def as_dict(self):
         field, words, unit = OBJECTIVES[self.objective]
-        return {
+        out = {
             "model": self.model,
             "parameter_set": self.parameter_set,
             "objectives": {
-                "linear_critical_speed_km_h": "max",
+                f"{self.critical}_critical_speed_km_h": "max",
                 "curving": {"name": self.objective, "what": words, "unit": unit, "sense": "min"},
             },
             "curving_method": self.method,
             "vary": {n: list(r) for n, r in self.vary.items()},
             "curves": [curve_words(c) for c in self.curves],
-            "rows": [r.as_dict() for r in self.rows],
+            "rows": [r.as_dict(self.critical) for r in self.rows],
             "front": [self.rows.index(r) for r in self.front],
             "notes": list(self.notes),
         }
+        return out if self.fold is None else out | {"fold": self.fold}
 
 
 def _speed_key(row):
@@ -284,10 +324,11 @@ def design_factors(vary, points, *, seed=0) -> list:
     return rows
 
 
-def check_inputs(vehicle, *, vary, points, curves, objective, contact=None):
+def check_inputs(vehicle, *, vary, points, curves, objective, contact=None, nonlinear=None):
     """Every input of a trade-off checked before any design runs (ParameterError, one
     line naming the value): the varied parameters and their factor ranges (the scaled
-    ends in the parameters' domains), the count of designs, the curves, the objective."""
+    ends in the parameters' domains), the count of designs, the curves, the objective,
+    and the nonlinear critical speed's contact (check_fold)."""
     if not isinstance(vary, dict) or not vary:
         raise ParameterError("a trade-off varies at least one parameter: vary={name: (low, high)}")
     names = vehicle.model.parameter_names
@@ -309,6 +350,24 @@ def check_inputs(vehicle, *, vary, points, curves, objective, contact=None):
             raise ParameterError(f"curves: {curve!r} is not a SteadyCurve")
     if objective not in OBJECTIVES:
         raise ParameterError(f"objective {objective!r}: choose one of {', '.join(OBJECTIVES)}")
+    if nonlinear is not None:
+        check_fold(vehicle, nonlinear, vary)
+
+
+def check_fold(vehicle, nonlinear, vary):
+    """What no design's fold could run on, refused: a contact (`nonlinear`) without
+    profiles (the fold is the flange-bounded cycles'), a varied value the profiles' table
+    gives, a creep law with no Jacobian at rest (no Hopf point to start from)."""
+    if not isinstance(nonlinear, Contact) or nonlinear.profiles is None:
+        raise ParameterError(
+            "nonlinear: the nonlinear critical speed needs a Contact on profiles (the fold "
+            f"of the flange-bounded cycles), got {nonlinear!r}"
+        )
+    refuse_table_parameters(nonlinear, list(vary), "vary")
+    try:
+        require_jacobian(nonlinear.on(vehicle))
+    except ContinuationError as exc:
+        raise ParameterError(str(exc)) from None
 
 
 def check_curving(vehicle, curves, *, contact=None, linear=False):
@@ -346,20 +405,27 @@ def tradeoff(
     linear=False,
     workers=None,
     refine=None,
+    nonlinear=None,
+    search=None,
 ) -> Tradeoff:
-    """The trade-off between the linear critical speed and the curving `objective` over
-    the designs of `vary` ({name: (low_factor, high_factor)}, design_factors), module
+    """The trade-off between the critical speed and the curving `objective` over the
+    designs of `vary` ({name: (low_factor, high_factor)}, design_factors), module
     docstring; `workers` local processes (railsym.studies.study.executor); `refine`
     rounds of designs added about the front (default REFINE_ROUNDS with two or more
-    parameters, 0 with one: a sweep's front is its own)."""
-    check_inputs(
-        vehicle, vary=vary, points=points, curves=curves, objective=objective, contact=contact
-    )
+    parameters, 0 with one: a sweep's front is its own). With `nonlinear` (a Contact on
+    profiles) the critical speed is the nonlinear one on that contact, the fold found by
+    `search` (railsym.hunting.fold.Search; None: its defaults) from the Hopf point in
+    `speed_range`; the curves are run on `contact` all the same."""
+    check_inputs(vehicle, vary=vary, points=points, curves=curves, objective=objective,
+                 contact=contact, nonlinear=nonlinear)  # fmt: skip
     check_range(speed_range)
     table = None  # the profiles' table built once, where no design changes it
     if contact is not None and contact.profiles is not None and "rolling_radius" not in vary:
         table = contact.profiles.table(vehicle)
-    evaluate = DesignRows(tuple(curves), contact, table, linear, tuple(speed_range))
+    fold = None
+    if nonlinear is not None:
+        fold = FoldRows(contact=nonlinear, speed_range=tuple(speed_range), how=search or Search())
+    evaluate = DesignRows(tuple(curves), contact, table, linear, tuple(speed_range), fold)
     factors = design_factors(vary, points, seed=seed)
     results = _evaluate(vehicle, evaluate, factors, workers)
     rows = [_design(vehicle, f, r, objective) for f, r in zip(factors, results, strict=True)]
@@ -382,6 +448,8 @@ def tradeoff(
         "linear" if linear else "nonlinear",
         tuple(rows),
         _notes(rows, sampled=len(vary) > 1),
+        "linear" if fold is None else "nonlinear",
+        None if fold is None else fold.describe()["nonlinear"],
     )
 
 
@@ -471,7 +539,10 @@ class _Chunk:
 
 def _design(vehicle, factors, answer, objective) -> Design:
     speed = answer["critical_speed"]
-    missing = [] if speed is not None else [f"critical speed: {answer['status']}"]
+    critical = "critical speed" if answer["fold"] is None else "nonlinear critical speed"
+    status, reason = answer["status"], answer["reason"]
+    why = reason if reason.startswith(status) else f"{status}: {reason}" if reason else status
+    missing = [] if speed is not None else [f"{critical}: {why}"]
     values = [c.value(objective) for c in answer["curves"]]
     missing += [
         f"{objective} on {curve_words(c.curve)}: {c.reason or 'not given'}"
@@ -488,6 +559,7 @@ def _design(vehicle, factors, answer, objective) -> Design:
         objective=worst,
         missing="; ".join(missing),
         current=all(f == 1.0 for f in factors.values()),
+        fold=answer["fold"],
     )
 
 
