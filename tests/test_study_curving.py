@@ -1,12 +1,14 @@
 """railsym study --curve: each row's steady curving as columns beside its critical speed
-(railsym.studies.curving.CurvingRows), as the curving itself gives them; the curves in the
-study's record, so a study resumes only with the same curves; refusals in one line."""
+(railsym.studies.curving.CurvingRows), as the curving itself gives them, beside the linear
+or (--nonlinear) the nonlinear critical speed; the curves in the study's record, so a study
+resumes only with the same curves; refusals in one line."""
 
 from __future__ import annotations
 
 import csv
 
 import pytest
+from conftest import needs_compiler
 
 from railsym.cli import main
 
@@ -94,3 +96,51 @@ def test_too_many_curves_are_refused(capsys, tmp_path):
     code, _, err = run(capsys, *argv, "--output", str(tmp_path / "o"))
     assert code == 2 and "at most 10 curves" in err
     assert not (tmp_path / "o").exists()
+
+
+NONLINEAR_STUDY = ["study", "--nonlinear", "--model", "wheelset_restrained", "--creep-law",
+                   "linear", "--wheel", "S1002", "--rail", "60E1", "--gauge", "standard",
+                   "--speed-range", "5", "700", "--design", "oat", "--vary",
+                   "restraint_yaw_stiffness=20%", "--levels", "3", "--quiet"]  # fmt: skip
+
+
+@needs_compiler
+def test_a_nonlinear_studys_rows_carry_the_curving_columns(capsys, tmp_path):
+    """study --nonlinear --curve on the restrained wheelset (S1002/60E1 at 1435 mm, linear
+    creep; seconds): each row's fold columns are the nonlinear study's without the curve,
+    its curve columns the curving of the row's vehicle on the study's one contact (the
+    table smoothed over 0.1 mm, as the fold's); the record names both."""
+    import json
+
+    from conftest import vehicle
+
+    from railsym.curving.curve import SteadyCurve
+    from railsym.nonlinear.system import Contact, Profiles
+    from railsym.studies.nonlinear import FOLD_COLUMNS
+    from railsym.studies.tradeoff import curving_objectives
+
+    code, _, err = run(capsys, *NONLINEAR_STUDY, "--curve", "R=1000,cant=0,speed=72",
+                       "--output", str(tmp_path / "curved"))  # fmt: skip
+    assert code == 0, err
+    code, _, err = run(capsys, *NONLINEAR_STUDY, "--output", str(tmp_path / "plain"))
+    assert code == 0, err
+    curved, plain = rows(tmp_path / "curved"), rows(tmp_path / "plain")
+    assert len(curved) == 4 and [r["status"] for r in curved] == ["stated"] * 4
+    for column in FOLD_COLUMNS:
+        assert [r[column.name] for r in curved] == [r[column.name] for r in plain]
+    contact = Contact(profiles=Profiles("S1002", "60E1", "standard"), creep="linear",
+                      friction=None, surface=None, smoothing=1e-4)  # fmt: skip
+    curve = SteadyCurve(1000.0, 0.0, 72 / 3.6, "left", 1500.0)
+    for row in curved:
+        value = row["restraint_yaw_stiffness"]
+        changed = {"restraint_yaw_stiffness": float(value)} if value else {}
+        (want,) = curving_objectives(vehicle("wheelset_restrained", **changed), [curve],
+                                     contact=contact)  # fmt: skip
+        assert float(row["curve1_attack_mrad"]) == pytest.approx(want.attack_mrad, abs=1e-4)
+        assert float(row["curve1_sum_Y_kN"]) == pytest.approx(want.sum_y_kn, abs=1e-4)
+        assert row["curve1_Y_over_Q"] == "" and "declares no wheel load" in row["curve1_missing"]
+    attacks = [float(r["curve1_attack_mrad"]) for r in curved[1:]]
+    assert attacks[0] > attacks[1] > attacks[2]  # the yaw restraint swept: its rows differ
+    record = json.loads((tmp_path / "curved" / "study.json").read_text())
+    assert record["curving"]["contact"] == record["nonlinear"]["contact"]
+    assert record["curving"]["contact"]["smoothing"] == 1e-4
