@@ -509,3 +509,96 @@ def test_the_commands_nonlinear_options_are_refused_in_one_line(capsys, tmp_path
     said = [line for line in err.splitlines() if not line.startswith("railsym: cannot compile")]
     assert code == 2 and message in err and len(said) == 1, err  # (no compiler: said once)
     assert not (tmp_path / "out").exists()
+
+
+# -- the report's section ---------------------------------------------------------------
+
+COACH_PROFILES = ["--wheel", "S1002", "--rail", "60E1", "--gauge", "indian-broad",
+                  "--flange-back", "1600"]  # fmt: skip
+REPORT = ["report", "--model", "icf37", *COACH_PROFILES, "--no-sensitivity", "--track", "none",
+          "--points", "10", "--speed-range", "5", "600"]  # fmt: skip
+
+
+@pytest.mark.slow
+def test_the_report_has_a_tradeoff_section(capsys, tmp_path):
+    """report --tradeoff: the section's front is the tradeoff command's (the same designs,
+    the linear critical speed on the profiles' linearised contact, the curving on
+    railsym curving's), the current set placed on it, and the figure."""
+    import json
+
+    from railsym.cli import main
+
+    sweep = ["primary_longitudinal_stiffness=0.3:3x"]
+    curve = ["--curve", "R=600,deficiency=75mm,speed=100"]
+    code = main([*REPORT, "--tradeoff", *sweep, *curve, "--output", str(tmp_path / "r")])
+    assert code == 0 and capsys.readouterr()
+    code = main(["tradeoff", "--model", "icf37", *COACH_PROFILES, "--vary", *sweep, *curve,
+                 "--no-plots", "--json", "--output", str(tmp_path / "t")])  # fmt: skip
+    answer = json.loads(capsys.readouterr().out)
+    text = (tmp_path / "r" / "report.md").read_text()
+    section = text.split("## Stability against curving")[1].split("\n## ")[0]
+    rows = [line.split(" | ") for line in section.splitlines() if line.startswith("| ")][1:]
+    front = [answer["rows"][k] for k in answer["front"]]
+    assert len(rows) == len(front) == 10
+    for cells, want in zip(rows, front, strict=True):
+        assert float(cells[1]) == pytest.approx(want["linear_critical_speed_km_h"], abs=0.05)
+        assert float(cells[2]) == pytest.approx(want["objective"], rel=5e-3)
+    assert [c[-1].strip(" |") for c in rows].count("current set") == 1
+    assert "The current set (417.6 km/h, 246 N) is on the front" in section
+    assert "the next faster: primary_longitudinal_stiffness 1.27e+07 N/m (426.9 km/h" in section
+    assert (tmp_path / "r" / "tradeoff.png").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (
+            [
+                "--tradeoff",
+                "primary_longitudinal_stiffness=0.5:2x",
+                "--curve",
+                "R=600,cant=0,speed=80",
+            ],
+            "report --tradeoff needs profiles",
+        ),  # fmt: skip
+        (["--curve", "R=600,cant=0,speed=80"], "--curve has no effect without --tradeoff"),
+        (
+            [*COACH_PROFILES, "--tradeoff", "primary_longitudinal_stiffness=0.5:2x"],
+            "give at least one --curve",
+        ),  # fmt: skip
+        (
+            [
+                *COACH_PROFILES,
+                "--tradeoff",
+                "no_such_stiffness=0.5:2x",
+                "--curve",
+                "R=600,cant=0,speed=80",
+            ],
+            "no_such_stiffness",
+        ),  # fmt: skip
+        (
+            [
+                *COACH_PROFILES,
+                "--tradeoff",
+                "primary_longitudinal_stiffness=0.5:2x",
+                "--tradeoff",
+                "primary_*=0.5:2x",
+                "--curve",
+                "R=600,cant=0,speed=80",
+            ],
+            "--tradeoff: ",
+        ),  # fmt: skip
+        (
+            [*COACH_PROFILES, "--tradeoff", "conicity=0.5:2x", "--curve", "R=600,cant=0,speed=80"],
+            "profiles",
+        ),  # fmt: skip
+    ],
+)
+def test_the_reports_tradeoff_refuses_bad_input_writing_nothing(capsys, tmp_path, argv, message):
+    from railsym.cli import main
+
+    code = main(["report", "--model", "icf37", *argv, "--output", str(tmp_path / "r")])
+    err = capsys.readouterr().err
+    said = [line for line in err.splitlines() if not line.startswith("railsym: cannot compile")]
+    assert code == 2 and message in err and len(said) == 1, err
+    assert not (tmp_path / "r").exists()

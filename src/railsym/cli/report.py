@@ -87,8 +87,20 @@ def _curving_options(p):
         "curves of 3000-250 m with 100 mm cant at 80 km/h (railsym curving's defaults; a few "
         "seconds)",
     )
-    add(p, "--cant-base", kind="millimetres", metavar="MM", help="the curving section's cant "
-        "base [mm] (default by --gauge: 1500 standard, 1750 indian-broad)")  # fmt: skip
+    add(p, "--tradeoff", kind="factor_range", action="append", default=[], help="add a "
+        "stability-curving trade-off section (with --wheel/--rail and --curve): the linear "
+        "critical speed over --speed-range against the largest T gamma in the curves over "
+        "designs scaling this parameter (or pattern) between the factors, e.g. "
+        "'primary_longitudinal_stiffness=0.3:3x' (repeatable: a Latin hypercube refined "
+        "about its front), its Pareto front and where the current set lies (railsym "
+        "tradeoff's defaults: 9 designs and the current set, railsym curving's contact; "
+        "seconds with one parameter)")  # fmt: skip
+    add(p, "--curve", kind="curve", action="append", default=[], help="with --tradeoff: a "
+        "steady curve R=METRES,cant=MM,speed=KMH or R=METRES,deficiency=MM,speed=KMH "
+        "(repeatable; the worst over the curves)")  # fmt: skip
+    add(p, "--cant-base", kind="millimetres", metavar="MM", help="the curving and trade-off "
+        "sections' cant base [mm] (default by --gauge: 1500 standard, 1750 "
+        "indian-broad)")  # fmt: skip
 
 
 def cmd_report(args):
@@ -113,6 +125,7 @@ def cmd_report(args):
         simulate.refuse_one_wheel(args, "report --nonlinear")
         hunting = HuntingOptions(speed_range=tuple(args.speed_range))
     curving, cant_base = _curving(args)
+    tradeoff = _tradeoff(args, vehicle)
     out = output_folder(args)
     if dry_run(args):
         return 0
@@ -129,6 +142,7 @@ def cmd_report(args):
         hunting=hunting,
         curving=curving,
         cant_base_mm=cant_base,
+        tradeoff=tradeoff,
     )
     steps = 1 + (0 if args.no_sensitivity else len(vehicle.model.parameter_names))
     with bar(steps, "report", quiet=args.quiet) as advance:
@@ -151,7 +165,8 @@ def _curving(args):
     from .common import cant_base_of
 
     if not args.curving:
-        refuse_unused(args, "--cant-base", "without --curving")
+        if not args.tradeoff:
+            refuse_unused(args, "--cant-base", "without --curving or --tradeoff")
         return None, 1500.0
     if args.contact_table is None:
         raise InputError("report --curving needs profiles: give --wheel, --rail and --gauge")
@@ -159,6 +174,33 @@ def _curving(args):
 
     options = CurvingOptions()
     return options, cant_base_of(args, cant_mm=options.cant_mm)
+
+
+def _tradeoff(args, vehicle):
+    """The trade-off section's options, every input checked (None: no section)."""
+    if not args.tradeoff:
+        if args.curve:
+            raise InputError("--curve has no effect without --tradeoff")
+        return None
+    if args.contact_table is None:
+        raise InputError("report --tradeoff needs profiles: give --wheel, --rail and --gauge")
+    from ..nonlinear.system import Contact
+    from ..present.curving import CurvingOptions
+    from ..present.tradeoff import TradeoffOptions
+    from ..studies.tradeoff import check_curving, check_inputs
+    from .curving import steady_curves
+    from .simulate import profiles_of
+    from .tradeoff import vary_of
+
+    curving = CurvingOptions()
+    contact = Contact(profiles=profiles_of(args), creep=curving.creep, friction=curving.friction,
+                      surface=None, smoothing=curving.smoothing)  # fmt: skip
+    options = TradeoffOptions(vary=vary_of(args.tradeoff, vehicle, "--tradeoff"),
+                              curves=tuple(steady_curves(args)), contact=contact)  # fmt: skip
+    check_inputs(vehicle, vary=options.vary, points=options.points, curves=options.curves,
+                 objective=options.objective, contact=contact)  # fmt: skip
+    check_curving(vehicle, options.curves, contact=contact)
+    return options
 
 
 def _kick_runs(args, vehicle):

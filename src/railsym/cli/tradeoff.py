@@ -84,7 +84,7 @@ def cmd_tradeoff(args):
     vehicle, fold = _stability(args)
     contact = nonlinear_contact(args)
     given = {
-        "vary": _vary(args, vehicle),
+        "vary": vary_of(args.vary, vehicle),
         "points": args.points,
         "curves": steady_curves(args),
         "objective": args.objective,
@@ -121,17 +121,17 @@ def _stability(args):
     return vehicle, replace(contact, smoothing=CONTACT_SMOOTHING_MM * 1e-3)
 
 
-def _vary(args, vehicle):
-    """{name: (low, high)} of the --vary options, each parameter once."""
+def vary_of(given, vehicle, option="--vary"):
+    """{name: (low, high)} of the `option`s' (pattern, low, high), each parameter once."""
     from ..vehicle.parameters import select
 
-    if not args.vary:
-        raise InputError("give at least one --vary NAME=LOW:HIGHx")
+    if not given:
+        raise InputError(f"give at least one {option} NAME=LOW:HIGHx")
     out = {}
-    for pattern, low, high in args.vary:
+    for pattern, low, high in given:
         for name in select(vehicle.model, [pattern]):
             if name in out:
-                raise InputError(f"--vary: {name} is varied twice")
+                raise InputError(f"{option}: {name} is varied twice")
             out[name] = (low, high)
     return out
 

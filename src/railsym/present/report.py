@@ -1,7 +1,8 @@
 """The report: one folder with a Markdown file and its figures, for a model and
 parameter set: parameters with sources, the eigenvalue table, comparison with published
 figures, linear critical speeds, root locus, the mode shapes (an animated page and a still of
-the critical mode), sensitivity and the equations of motion."""
+the critical mode), sensitivity and the equations of motion; where asked, the nonlinear
+sections, steady curving and the stability-curving trade-off."""
 
 from __future__ import annotations
 
@@ -25,6 +26,7 @@ from .curving import curving_section
 from .hunting import hunting_section
 from .mode_figure import mode_figure
 from .scene import scene as drawing
+from .tradeoff import tradeoff_section
 
 
 def published_calibration(model_name, name=None):
@@ -63,8 +65,9 @@ class ReportOptions:
     (default: the model's first bundled one), the ride section's track spectrum
     (None: no ride section), the nonlinear section's kick runs (None: no section) and the
     nonlinear critical speed section's settings (present.hunting; None: none; it needs
-    the profiles' contact table), and the steady curving section's (present.curving;
-    None: none; profiles too) with the cant base of the profiles' track."""
+    the profiles' contact table), the steady curving section's (present.curving;
+    None: none; profiles too) with the cant base of the profiles' track, and the
+    stability-curving trade-off's (present.tradeoff; None: none)."""
 
     speed: float = 80 * KMH
     speed_range: tuple = SPEED_RANGE
@@ -78,6 +81,7 @@ class ReportOptions:
     hunting: object = None  # present.hunting.HuntingOptions (None: no section)
     curving: object = None  # present.curving.CurvingOptions (None: no section)
     cant_base_mm: float = 1500.0  # of the profiles' track, for the curving section
+    tradeoff: object = None  # present.tradeoff.TradeoffOptions (None: no section)
 
 
 def build(vehicle, out, *, options=ReportOptions(), progress=None):
@@ -114,6 +118,7 @@ def build(vehicle, out, *, options=ReportOptions(), progress=None):
     lines += hunting_section(vehicle, options.contact_table, options.hunting, figures)
     lines += curving_section(vehicle, options.contact_table, options.curving, figures,
                              cant_base_mm=options.cant_base_mm)  # fmt: skip
+    lines += tradeoff_section(vehicle, options.tradeoff, figures, speed_range=options.speed_range)
     lines += _parameter_table(vehicle.params)
     lines += [
         "## Equations of motion",

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 import io
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -112,3 +113,114 @@ def _cell(x):
     if x is None:
         return ""
     return f"{x:.6g}" if isinstance(x, float) else str(x)
+
+
+# -- the report's section ---------------------------------------------------------------
+
+#: The most front points the report's table lists (spread along the front as drawn).
+REPORT_FRONT_ROWS = 12
+
+
+@dataclass(frozen=True, kw_only=True)
+class TradeoffOptions:
+    """The report's trade-off section (railsym.studies.tradeoff.tradeoff): the factor
+    ranges of the varied parameters ({name: (low, high)}), the curves (SteadyCurve), the
+    curving objective, the designs and the curves' contact (railsym.nonlinear.system.Contact)."""
+
+    vary: dict
+    curves: tuple
+    contact: object
+    objective: str = "T_gamma"
+    points: int = 9
+
+
+def tradeoff_section(vehicle, options, figures, *, speed_range):
+    """Markdown lines of the section (its figure into `figures`); [] without it. The
+    critical speed is the report's (its vehicle over its `speed_range` [m/s])."""
+    if options is None:
+        return []
+    from ..studies.tradeoff import OBJECTIVES, curve_words, tradeoff
+
+    found = tradeoff(vehicle, vary=options.vary, curves=list(options.curves),
+                     contact=options.contact, objective=options.objective,
+                     points=options.points, speed_range=tuple(speed_range))  # fmt: skip
+    units = {n: vehicle.model.spec(n).unit for n in found.vary}
+    figures["tradeoff.png"] = figure(found, units=units, title=f"{vehicle.name}: stability "
+                                     f"against curving\n{options.contact.words()}")  # fmt: skip
+    _, words, unit = OBJECTIVES[found.objective]
+    curves = "; ".join(curve_words(c) for c in found.curves)
+    ranges = ", ".join(f"{n} {low:g} to {high:g} times" for n, (low, high) in found.vary.items())
+    lines = [
+        "## Stability against curving",
+        "",
+        f"The report's {found.critical_words} on straight track (higher is better) against "
+        f"the {words} in the curves {curves} (the worst over the curves, lower is better; "
+        f"{found.method} curving on "
+        f"{options.contact.words()}), over {len(found.rows)} designs scaling {ranges} "
+        "(`railsym tradeoff`; docs/stability-curving.md). The Pareto front: the designs no "
+        f"other design beats in both; {len(found.front)} of {len(found.rows)} designs.",
+        "",
+        _where_current(found, units, unit),
+        "",
+    ]
+    lines += _front_table(found, units, unit)
+    for note in found.notes:
+        lines += [f"Note: {note}.", ""]
+    return lines + ["![stability against curving](tradeoff.png)", ""]
+
+
+def _where_current(found, units, unit):
+    """Where the current set lies: on the front, dominated (by how many, the fastest and
+    the lowest of them), or without a value (why)."""
+    current = found.current
+    if current.missing:
+        return f"The current set has no place in the plane: {current.missing}."
+    here = f"The current set ({current.critical_speed_km_h:.1f} km/h, {current.objective:.3g}"
+    here += f" {unit})"
+    if not current.dominated:
+        front = found.front
+        k = front.index(current)
+        said = [f"{here} is on the front: no design run is as fast and as low and better in one"]
+        if k > 0:
+            said.append(f"the next slower front point: {_point(front[k - 1], units, unit)}")
+        if k + 1 < len(front):
+            said.append(f"the next faster: {_point(front[k + 1], units, unit)}")
+        return "; ".join(said) + "."
+    better = found.dominating(current)
+    fastest = max(better, key=lambda r: r.critical_speed_km_h)
+    lowest = min(better, key=lambda r: r.objective)
+    said = [f"{here} is dominated by {len(better)} of {len(found.rows)} designs; the fastest "
+            f"of them: {_point(fastest, units, unit)}"]  # fmt: skip
+    if lowest is not fastest:
+        said.append(f"the lowest: {_point(lowest, units, unit)}")
+    return "; ".join(said) + "."
+
+
+def _point(row, units, unit):
+    return (f"{value_text(row, units)} ({row.critical_speed_km_h:.1f} km/h, "
+            f"{row.objective:.3g} {unit})")  # fmt: skip
+
+
+def _front_table(found, units, unit):
+    """The front, by critical speed (at most REPORT_FRONT_ROWS points spread along it)."""
+    from ..studies.tradeoff import OBJECTIVES
+
+    words = OBJECTIVES[found.objective][1]
+    front = found.front
+    shown = _labelled(front, most=REPORT_FRONT_ROWS)
+    names = list(found.vary)
+    head = " | ".join(f"{n} [{units.get(n, '')}]" for n in names)
+    lines = [f"| {head} | {found.critical} critical speed [km/h] | {words} [{unit}] | "
+             "largest attack [mrad] | flange contact | design |",
+             "|" + "---|" * (len(names) + 5)]  # fmt: skip
+    for r in shown:
+        cells = [f"{r.values[n]:.3g}" for n in names]
+        attack = max(c.attack_mrad for c in r.curves)
+        flange = "yes" if any(c.flange_contact for c in r.curves) else "no"
+        cells += [f"{r.critical_speed_km_h:.1f}", f"{r.objective:.3g}", f"{attack:.2f}", flange,
+                  "current set" if r.current else ""]  # fmt: skip
+        lines.append("| " + " | ".join(cells) + " |")
+    if len(shown) < len(front):
+        lines.append(f"\n{len(shown)} of the {len(front)} front points, spread along it "
+                     "(every design: `railsym tradeoff`'s tradeoff.csv).")  # fmt: skip
+    return lines + [""]
