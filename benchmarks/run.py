@@ -261,12 +261,13 @@ def _dynamic_curving(nonlinear):
     row(what, ours, numpy, "<= 1 s")
 
 
-def _tradeoff():
+def _tradeoff(nonlinear_only=False):
     """The stability-curving trade-off of icf37 on S1002/60E1 1676 mm (as
     docs/stability-curving.md): 200 designs of primary longitudinal and lateral stiffness
     (0.3 to 3 times), the linear critical speed and the nonlinear steady curving in one
     curve (600 m, 75 mm deficiency, 100 km/h), on 2 workers; against the same designs'
-    critical speeds alone (no curve) in one process, and with the linear curving."""
+    critical speeds alone (no curve) in one process, and with the linear curving; then the
+    nonlinear critical speed's row (_nonlinear_tradeoff)."""
     from railsym.contact.quasilinear import linear_contact, with_contact
     from railsym.curving.curve import SteadyCurve
     from railsym.nonlinear.system import Contact, Profiles
@@ -283,6 +284,8 @@ def _tradeoff():
     vary = {"primary_longitudinal_stiffness": (0.3, 3.0), "primary_lateral_stiffness": (0.3, 3.0)}
     given = {"vary": vary, "points": 200, "curves": [curve], "contact": contact,
              "speed_range": (5 * KMH, 600 * KMH), "refine": 0}  # fmt: skip
+    if nonlinear_only:
+        return _nonlinear_tradeoff(base, contact, given)
     start = time.perf_counter()
     found = tradeoff(coach, workers=2, **given)
     ours = time.perf_counter() - start
@@ -305,6 +308,42 @@ def _tradeoff():
     row(f"  16 sampled designs refined about their front (the document's: {len(refined.rows)} "
         f"designs, {len(refined.front)} on the front), 2 workers (vs the 200-design study)",
         seconds, ours, "")  # fmt: skip
+    _nonlinear_tradeoff(base, contact, given)
+
+
+#: Designs of the nonlinear trade-off's row: the issue's 200 would take the bench 15 min.
+NONLINEAR_DESIGNS = 20
+
+
+def _nonlinear_tradeoff(base, contact, given):
+    """The trade-off with the nonlinear critical speed (`railsym tradeoff --nonlinear`:
+    the fold from a ramp's cycle per design, on the profiles smoothed over 0.1 mm, from
+    the Hopf point in 5-1000 km/h: the default set's is at 845 km/h), NONLINEAR_DESIGNS
+    designs of the same two stiffnesses on 2 workers, on the vehicle with its typed
+    contact values as the command takes it; its time a design and the 200 designs of the
+    issue's target extrapolated from it (linear in the designs); against the same designs
+    with the linear critical speed."""
+    from dataclasses import replace
+
+    from railsym.studies.tradeoff import tradeoff
+
+    fold = replace(contact, smoothing=1e-4)
+    given = given | {"points": NONLINEAR_DESIGNS, "speed_range": (5 * KMH, 1000 * KMH)}
+    start = time.perf_counter()
+    found = tradeoff(base, workers=2, nonlinear=fold, **given)
+    ours = time.perf_counter() - start
+    start = time.perf_counter()
+    tradeoff(base, workers=2, **given)
+    linear = time.perf_counter() - start
+    designs = len(found.rows)
+    stated = sum(r.critical_speed_km_h is not None for r in found.rows)
+    each = ours / designs
+    row(f"stability-curving trade-off with the nonlinear critical speed (the fold), icf37, "
+        f"{designs} designs (2 stiffnesses), nonlinear curving in one curve, 2 workers: "
+        f"{each:.2f} s a design, {stated} of {designs} folds stated, {len(found.front)} on the "
+        f"front; EXTRAPOLATED to 200 designs: {200 * each / 60:.1f} min (vs the same designs "
+        "with the linear critical speed, 2 workers)", ours, linear,
+        "200 designs <= 10 min")  # fmt: skip
 
 
 def _ride(model, params, speed):
@@ -760,6 +799,10 @@ if __name__ == "__main__":
         print("| what | railsym | baseline | baseline / railsym | target |")
         print("|---|---|---|---|---|")
         _tradeoff()
+    elif sys.argv[1:] == ["tradeoff-nonlinear"]:  # the nonlinear critical speed's row alone
+        print("| what | railsym | baseline | baseline / railsym | target |")
+        print("|---|---|---|---|---|")
+        _tradeoff(nonlinear_only=True)
     elif sys.argv[1:] in (["contact"], ["nonlinear"], ["bifurcation"]):  # run.py contact
         print("| what | railsym | baseline | baseline / railsym | target |")
         print("|---|---|---|---|---|")
