@@ -21,6 +21,7 @@ from scipy.optimize import brentq
 import railsym
 from railsym.curving.curve import SteadyCurve
 from railsym.errors import ParameterError
+from railsym.hunting.fold import Search
 from railsym.nonlinear.system import Contact, Profiles
 from railsym.studies.tradeoff import DesignRows, pareto_front, tradeoff
 
@@ -171,6 +172,7 @@ PROFILES = Contact(profiles=Profiles("S1002", "60E1", "standard"), creep="linear
         ({"objective": "wear"}, "objective 'wear'"),
         ({"vary": {"conicity": (0.5, 2)}, "contact": PROFILES}, "conicity.*profiles"),
         ({"speed_range": (100 * KMH, 50 * KMH)}, "speed"),
+        ({"search": Search()}, "search: the fold's search needs nonlinear"),
     ],
 )
 def test_bad_input_is_refused_in_one_line(wheelset, options, message):

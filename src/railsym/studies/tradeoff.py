@@ -419,13 +419,9 @@ def tradeoff(
     check_inputs(vehicle, vary=vary, points=points, curves=curves, objective=objective,
                  contact=contact, nonlinear=nonlinear)  # fmt: skip
     check_range(speed_range)
-    table = None  # the profiles' table built once, where no design changes it
-    if contact is not None and contact.profiles is not None and "rolling_radius" not in vary:
-        table = contact.profiles.table(vehicle)
-    fold = None
-    if nonlinear is not None:
-        fold = FoldRows(contact=nonlinear, speed_range=tuple(speed_range), how=search or Search())
-    evaluate = DesignRows(tuple(curves), contact, table, linear, tuple(speed_range), fold)
+    evaluate = _design_rows(vehicle, vary, curves=curves, contact=contact, linear=linear,
+                            speed_range=speed_range, nonlinear=nonlinear,
+                            search=search)  # fmt: skip
     factors = design_factors(vary, points, seed=seed)
     results = _evaluate(vehicle, evaluate, factors, workers)
     rows = [_design(vehicle, f, r, objective) for f, r in zip(factors, results, strict=True)]
@@ -448,9 +444,23 @@ def tradeoff(
         "linear" if linear else "nonlinear",
         tuple(rows),
         _notes(rows, sampled=len(vary) > 1),
-        "linear" if fold is None else "nonlinear",
-        None if fold is None else fold.describe()["nonlinear"],
+        "linear" if evaluate.fold is None else "nonlinear",
+        None if evaluate.fold is None else evaluate.fold.describe()["nonlinear"],
     )
+
+
+def _design_rows(vehicle, vary, *, curves, contact, linear, speed_range, nonlinear, search):
+    """The DesignRows of a trade-off: the profiles' table built once where no design
+    changes it; with `nonlinear` the fold's FoldRows over `speed_range`."""
+    table = None
+    if contact is not None and contact.profiles is not None and "rolling_radius" not in vary:
+        table = contact.profiles.table(vehicle)
+    if search is not None and nonlinear is None:
+        raise ParameterError("search: the fold's search needs nonlinear (its Contact)")
+    fold = None
+    if nonlinear is not None:
+        fold = FoldRows(contact=nonlinear, speed_range=tuple(speed_range), how=search or Search())
+    return DesignRows(tuple(curves), contact, table, linear, tuple(speed_range), fold)
 
 
 #: Rounds of refinement about the front of a sampled design, each with half the step.
