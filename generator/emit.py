@@ -417,6 +417,59 @@ def _printed_derivatives(reduced_derivatives, statement, inner, labels):
     return out
 
 
+def python_statement(printer):
+    """statement(target, expr, indent): `target = expr` as wrapped Python."""
+
+    def statement(target, expr, indent=4):
+        return wrap(f"{target} = ", printer.doprint(expr), "", indent, True)
+
+    return statement
+
+
+def derivative_context(derivation, flat, printer):
+    """What a template prints (derivatives.py.j2) of d(expr)/d(parameter) of each
+    (position, expr, label) of `flat` (NumPy only: the steady curving's sensitivity reads
+    them once, railsym.curving.derivatives): the parameters and derived quantities used,
+    one CSE'd block per parameter into `derivatives[k]`, and the tables placing value k
+    (the position of its expression, the parameter)."""
+    statement = python_statement(printer)
+    blocks = derivatives.entry_derivatives(derivation, [(None, None, e) for _, e, _ in flat])
+    reduced = [(db, _reduced_derivatives(db)) for db in blocks]
+    used, derived = used_quantities(derivation.model, [e for db in blocks for _, e in db.entries])
+    return dict(
+        used=used,
+        derived=[statement(d.name, d.expr) for d in derived],
+        printed=_printed_derivatives(reduced, statement, 4, [label for *_, label in flat]),
+        nnz=sum(len(db.entries) for db in blocks),
+        entry=[flat[k][0] for db in blocks for k, _ in db.entries],
+        parameter=[db.index for db in blocks for _ in db.entries],
+    )
+
+
+def curve_derivatives(derivation, input_blocks, printer):
+    """derivative_context of the curve inputs' entries (those in the columns after the
+    track inputs', placed by their position in evaluate(p)[1]) and of each curve input's
+    station x (where railsym.curving lays the circle's inputs)."""
+    terms = all_input_terms(derivation)
+    shift = len(derivation.inputs)
+    flat = [
+        (b.offset + k, terms[b.index].entries[(i, j)], label)
+        for b in input_blocks
+        for k, (i, j, _, label) in enumerate(b.entries)
+        if j >= shift
+    ]
+    stations = [
+        (k, sp.sympify(point[0]), name)
+        for k, ((name, _), point) in enumerate(
+            zip(derivation.curve_inputs, derivation.curve_points, strict=True)
+        )
+    ]
+    return {
+        "curve_derivatives": derivative_context(derivation, flat, printer),
+        "station_derivatives": derivative_context(derivation, stations, printer),
+    }
+
+
 def _tables(blocks, input_blocks, n, n_inputs):
     """Index tables: where each entry goes (term, row, column, row-major position)."""
     out = {
@@ -454,6 +507,7 @@ def render(derivation: Derivation, digest: str, inputs) -> dict:
         ".py": env.get_template("numpy_module.py.j2").render(
             **common,
             **_code_context(derivation, _PyPrinter(), True, shared),
+            **curve_derivatives(derivation, shared[1], _PyPrinter()),
             **drawing_context(model),
         ),
         ".c": env.get_template("c_module.c.j2").render(

@@ -3,7 +3,8 @@ module and a C source, `<model>_nonlinear.py` and `<model>_nonlinear.c`, through
 templates nonlinear_module.py.j2 and nonlinear_module.c.j2: the suspension terms (NumPy
 only: the runtime assembles them once per parameter set), the contact constants and the
 contact flags, and the axle poses with their derivatives (both: the compiled right-hand
-side evaluates them at every step).
+side evaluates them at every step); NumPy only, the exact parameter derivatives of the
+stiffness terms and of the contacts' constants, and the parameters the poses read.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from .emit import (
     _environment,
     _print_integer_power,
     _tables,
+    derivative_context,
     used_quantities,
     wrap,
 )
@@ -63,7 +65,9 @@ def _context(derivation, printer, python, parts):
     c_used, c_derived = used_quantities(model, [e for *_, e in constants])
     n_pose = len(nc.POSE)
     index = "..., " if python else ""
-    return dict(
+    more = _derivatives(derivation, blocks, constants, printer) if python else {}
+    return more | dict(
+        pose_parameters=[k for k, _ in pose_used],
         used=used,
         derived=[statement(d.name, d.expr) for d in derived],
         printed=[
@@ -119,6 +123,28 @@ def _context(derivation, printer, python, parts):
             "hessian_col": [j for _, _, _, j, _ in kinematics.hessian],
         },
     )
+
+
+def _derivatives(derivation, blocks, constants, printer):
+    """What the NumPy module prints of the exact parameter derivatives of the stiffness
+    terms' entries and of the contacts' constants (flattened contact by contact): a
+    steady state's sensitivity, railsym.curving.derivatives (the mass and damping do not
+    act at rest)."""
+    terms = nc.suspension_terms(derivation)
+    stiffness = [
+        (b.offset + k, terms[b.index].entries[(i, j)], label)
+        for b in blocks
+        if b.matrix == "K"
+        for k, (i, j, _, label) in enumerate(b.entries)
+    ]
+    model, width = derivation.model, len(nc.CONSTANTS)
+    by_constant = [
+        (k * width + a, e, f"{model.contacts[k].name}.{nc.CONSTANTS[a]}") for k, a, e in constants
+    ]
+    return {
+        "stiffness_derivatives": derivative_context(derivation, stiffness, printer),
+        "constant_derivatives": derivative_context(derivation, by_constant, printer),
+    }
 
 
 def render(derivation, digest: str, inputs) -> dict:

@@ -81,6 +81,20 @@ OUTPUTS = (
 #: What the creep law alone takes and gives (railsym.contact.creep_laws).
 CREEP_INPUTS = ("longitudinal", "lateral", "spin", "normal_force")
 PATCH = ("f11", "f22", "f23", "f33", "semi_a", "semi_b", "reference_load", "hertz")
+#: The constants a contact's outputs are differentiated by for the parameter sensitivity
+#: of a steady state (railsym.curving.derivatives): its quantities, not its flags.
+QUANTITIES = (
+    "rolling_radius",
+    "static_load",
+    "track_stiffness",
+    "track_damping",
+    "f11",
+    "f22",
+    "f23",
+    "f33",
+    "semi_a",
+    "semi_b",
+)
 
 
 def _symbols(names, prefix=""):
@@ -125,16 +139,16 @@ class Symbols:
         """The inputs the Jacobian differentiates by: pose, rates, rail."""
         return [*self.pose, *self.rate, *self.rail]
 
-    def tape(self):
-        """A Tape over the inputs, the channels seeded as functions of the shift on the
-        rail y = Y - xi_l: d value / dY = first, d first / dY = second, and minus those
-        by xi_l."""
+    def tape(self, extra=()):
+        """A Tape over the inputs (and `extra` symbols after them), the channels seeded as
+        functions of the shift on the rail y = Y - xi_l: d value / dY = first, d first /
+        dY = second, and minus those by xi_l."""
         shift, rail = self.pose[1], self.rail[2]
         seeds = {}
         for v, d1, d2 in zip(self.value, self.first, self.second, strict=True):
             seeds[v] = {shift: d1, rail: -d1}
             seeds[d1] = {shift: d2, rail: -d2}
-        return Tape(self.inputs, seeds)
+        return Tape([*self.inputs, *extra], seeds)
 
 
 def patch_at(load, c, *, unit_when_unloaded, let=None):
@@ -153,9 +167,15 @@ def patch_at(load, c, *, unit_when_unloaded, let=None):
     return tuple(c[n] * third**k for n, k in zip(names, powers, strict=True))
 
 
-def contact(law, s: Symbols):
-    """(tape, {output: symbol}) of one contact under `law` (module docstring)."""
-    tape = s.tape()
+def law_symbols(law):
+    """{name: symbol} of the law's parameters, as the contact's formulas read them."""
+    return {p.name: sp.Symbol(f"law_{p.name}", real=True) for p in law.parameters}
+
+
+def contact(law, s: Symbols, *, extra=()):
+    """(tape, {output: symbol}) of one contact under `law` (module docstring); `extra`
+    symbols differentiated by besides the pose, rates and rail (contact_sensitivity)."""
+    tape = s.tape(extra)
     let = tape.let
     x, y, z, roll, yaw = s.pose
     rate = s.rate
@@ -215,8 +235,7 @@ def contact(law, s: Symbols):
             patch_at(normal, c, unit_when_unloaded=not law.differentiable_at_zero, let=let)
         )
     ]
-    parameters = {p.name: sp.Symbol(f"law_{p.name}", real=True) for p in law.parameters}
-    forces = law.forces(creepage, normal, patch, speed, parameters, let)
+    forces = law.forces(creepage, normal, patch, speed, law_symbols(law), let)
     fx, fy, mz = (let(n, f) for n, f in zip(("fx", "fy", "mz"), forces, strict=True))
     lateral = let("lateral", fy + work * grad_y)
     loads = (
@@ -244,6 +263,31 @@ def contact_jacobian(tape, outputs, s: Symbols):
     return out
 
 
+def sensitivity_inputs(law, s: Symbols):
+    """What a steady state's parameter sensitivity differentiates a contact's outputs by:
+    its pose, its QUANTITIES and the law's parameters (the rates are zero there and the
+    rail fixed)."""
+    return [*s.pose, *(s.constant[n] for n in QUANTITIES), *law_symbols(law).values()]
+
+
+def contact_sensitivity(law, s: Symbols):
+    """(tape, {output: symbol}, [(output index, column, symbol)]): the nonzero entries of
+    d OUTPUTS / d sensitivity_inputs, every output (the curving objectives read the
+    lateral, normal and creep forces and the creepages, not only the loads)."""
+    columns = sensitivity_inputs(law, s)
+    tape, outputs = contact(law, s, extra=columns[len(s.pose) :])
+    for name, value in outputs.items():
+        if value not in tape.gradient:  # an expression (the contact angle): a step of its own
+            outputs[name] = tape.let(f"output_{name}", value)
+    out = []
+    for i, name in enumerate(OUTPUTS):
+        for j, variable in enumerate(columns):
+            d = tape.derivative(outputs[name], variable)
+            if d != 0:
+                out.append((i, j, d))
+    return tape, outputs, out
+
+
 def creep_law(law):
     """(tape, inputs (xi_x, xi_y, spin, N), patch and parameter symbols, the speed, (Fx,
     Fy, Mz) as symbols) of one law on its own (railsym.contact.creep_laws): the tape's
@@ -263,8 +307,7 @@ def creep_law(law):
         )
     ]
     speed = sp.Symbol("V", positive=True)
-    parameters = {p.name: sp.Symbol(f"law_{p.name}", real=True) for p in law.parameters}
-    forces = law.forces(xi, load, patch, speed, parameters, tape.let)
+    forces = law.forces(xi, load, patch, speed, law_symbols(law), tape.let)
     forces = [tape.let(n, f) for n, f in zip(("fx", "fy", "mz"), forces, strict=True)]
     return tape, (*xi, load), patch_symbols, speed, forces
 

@@ -1,8 +1,10 @@
 """Emission of the wheel-rail forces (generator.wheel_rail) and the creep laws
 (generator.creep_laws) as generated/wheel_rail.py and generated/wheel_rail.c, through the
 templates wheel_rail.py.j2 and wheel_rail.c.j2: per law, a contact's outputs with and
-without their Jacobian, and the law on its own with its Jacobian; the laws' declarations
-(names, parameters, presets, sources) as data the runtime lists.
+without their Jacobian (and, NumPy only, with their derivatives by the pose, the
+contact's quantities and the law's parameters), and the law on its own with its
+Jacobian; the laws' declarations (names, parameters, presets, sources) as data the
+runtime lists.
 
 The code is model-independent (every contact's constants are inputs): one file of each,
 whose source hash covers the generator and the templates (not the models).
@@ -100,7 +102,8 @@ def _contact(law, printer, python):
     rhs_steps = tape.needed(rhs)
     indent = 8 if python else 4
     sources = _sources(python)
-    return dict(
+    out = _sensitivity(law, printer, sources) if python else {}
+    return out | dict(
         name=identifier(law.name),
         law=law,
         reads=_reads(value_steps, values, sources, law),
@@ -112,6 +115,22 @@ def _contact(law, printer, python):
         derivative_steps=_statements(more, printer, python, indent),
         outputs=[printer.doprint(v) for v in values],
         jacobian=[(i, j, printer.doprint(e)) for i, j, e in jacobian],
+    )
+
+
+def _sensitivity(law, printer, sources):
+    """The printed parts of one law's contact sensitivity (NumPy only: a steady state's
+    parameter sensitivity evaluates it once, railsym.curving.derivatives)."""
+    s = wr.Symbols.make()
+    tape, outputs, entries = wr.contact_sensitivity(law, s)
+    values = [outputs[k] for k in wr.OUTPUTS]
+    steps = tape.needed(values + [e for *_, e in entries])
+    return dict(
+        sensitivity_reads=_reads(steps, values + [e for *_, e in entries], sources, law),
+        sensitivity_steps=_statements(steps, printer, True, 8),
+        sensitivity_outputs=[printer.doprint(v) for v in values],
+        sensitivity=[(i, j, printer.doprint(e)) for i, j, e in entries],
+        sensitivity_columns=len(wr.sensitivity_inputs(law, s)),
     )
 
 
@@ -159,6 +178,7 @@ def render(digest: str, inputs, laws=None) -> dict:
         rail=wr.RAIL,
         channels=wr.CHANNELS,
         constants=wr.CONSTANTS,
+        quantities=wr.QUANTITIES,
         outputs=wr.OUTPUTS,
         creep_inputs=wr.CREEP_INPUTS,
         patch=wr.PATCH,
