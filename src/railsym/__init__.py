@@ -53,6 +53,7 @@ _LAZY = {
     "curving_result": ("curving.results", "curving_result"),
     "TrackLayout": ("curving.layout", "TrackLayout"),
     "simulate_layout": ("curving.dynamic", "simulate_layout"),
+    "curving_sensitivity": ("studies.curving_sensitivity", "curving_sensitivity"),
     "tradeoff": ("studies.tradeoff", "tradeoff"),
     "pareto_front": ("studies.tradeoff", "pareto_front"),
 }

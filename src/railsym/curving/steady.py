@@ -183,7 +183,7 @@ class CurvingProblem:
             if np.max(np.abs(self.mass @ acceleration)) < tolerance:
                 return (q, iteration) if self.valid(q, fraction) is None else (None, iteration)
             fresh = factors is None
-            factors = factors or self._factors(q, fraction)
+            factors = factors or self.factorised(q, fraction)
             if factors is None:
                 return None, iteration
             step = scipy.linalg.lu_solve(factors, acceleration)
@@ -202,8 +202,9 @@ class CurvingProblem:
                 factors = None
         return None, MAX_ITERATIONS
 
-    def _factors(self, q, fraction):
-        """LU factors of the stiffness at q, or None where it is singular."""
+    def factorised(self, q, fraction):
+        """LU factors of the stiffness at q, or None where it is singular or not finite
+        (a fold of the equilibria: railsym.curving.derivatives refuses it too)."""
         stiffness = self.stiffness(q, fraction)
         if not np.all(np.isfinite(stiffness)):
             return None
