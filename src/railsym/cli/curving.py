@@ -47,6 +47,12 @@ def register(command):
 def curving_contact_options(p):
     """The creep law's options, the contact table's smoothing and --linear."""
     _contact_options(p)
+    smoothing_option(p)
+    p.add_argument("--linear", action="store_true", help="the linear model's K(V) x = F xi")
+
+
+def smoothing_option(p):
+    """--contact-smoothing, at curving's default."""
     add(
         p,
         "--contact-smoothing",
@@ -56,7 +62,6 @@ def curving_contact_options(p):
         help="half-width [mm] of the kernel the contact table is smoothed with (0 to 5 mm; "
         f"default {CONTACT_SMOOTHING_MM:g}: lets Newton pass a contact-point jump)",
     )
-    p.add_argument("--linear", action="store_true", help="the linear model's K(V) x = F xi")
 
 
 def _curve_options(p):

@@ -1,9 +1,9 @@
-"""Commands of stability over speed and parameters: critical-speed, locus, sensitivity,
-sweep."""
+"""Commands of stability over speed and parameters: critical-speed, locus, sensitivity
+(of the critical speed, or with --curve of a curving objective), sweep."""
 
 from __future__ import annotations
 
-from ..errors import InputError, RailsymError
+from ..errors import AnalysisError, InputError, ParameterError, RailsymError
 from ..units import KMH
 from .common import (
     analysis_options,
@@ -80,7 +80,8 @@ def _sensitivity_command(command):
     p = command(
         "sensitivity",
         "elasticity of the linear critical speed to each parameter (ranked table, CSV, "
-        "tornado plot)",
+        "tornado plot), or with --curve of a curving objective (exact, by the implicit-"
+        "function theorem on the steady state)",
         cmd_sensitivity,
     )
     analysis_options(p)
@@ -108,7 +109,116 @@ def _sensitivity_command(command):
         default=0.05,
         help="relative step of --method fd, in (0, 0.5) (default 0.05)",
     )
+    _curving_sensitivity_options(p)
     output_option(p)
+
+
+#: The options of `sensitivity --curve` alone, and those of the critical speed's alone.
+CURVING_OPTIONS = ("--objective", "--cant-base", "--creep-law", "--friction", "--surface",
+                   "--contact-smoothing")  # fmt: skip
+CRITICAL_SPEED_OPTIONS = ("--speed-range", "--method", "--step")
+
+
+def _curving_sensitivity_options(p):
+    from .curving import cant_base_option, smoothing_option
+    from .simulate import _contact_options
+    from .tradeoff import OBJECTIVE_NAMES
+
+    add(p, "--curve", kind="curve", help="the elasticities of a curving objective in this "
+        "steady curve instead of the critical speed's: R=METRES,cant=MM,speed=KMH or "
+        "R=METRES,deficiency=MM,speed=KMH (the nonlinear equilibrium on the profiles' "
+        "contact with the creep options, as railsym curving; exact, in milliseconds after "
+        "the solve)")  # fmt: skip
+    add(p, "--objective", choices=OBJECTIVE_NAMES, default="T_gamma", help="with --curve: "
+        "the largest angle of attack, T gamma, |Y/Q| or |sum Y| over the axles and wheels "
+        "(default T_gamma, as railsym tradeoff)")  # fmt: skip
+    cant_base_option(p)
+    _contact_options(p)
+    smoothing_option(p)
+
+
+def _curving_sensitivity(args):
+    """sensitivity --curve: every input checked (the curve, the contact, the parameter
+    names), then the steady state and its exact elasticities (railsym.studies
+    .curving_sensitivity)."""
+    from ..curving.derivatives import parameter_names
+    from ..curving.steady import CurvingProblem
+    from ..present import plots, tables
+    from ..studies.curving_sensitivity import curving_sensitivity
+    from .curving import steady_curves
+    from .simulate import base_vehicle, nonlinear_contact
+
+    for option in CRITICAL_SPEED_OPTIONS:
+        refuse_unused(args, option, "with --curve (the critical speed's)")
+    args.curve = [args.curve]
+    (curve,) = steady_curves(args)
+    vehicle = base_vehicle(args)
+    contact = nonlinear_contact(args)
+    nonlinear = contact.on(vehicle)
+    names = _curving_names(args.parameters, parameter_names(nonlinear))
+    try:  # each axle on its own body (the linear curving is not differentiated)
+        CurvingProblem(nonlinear, curve, compiled=False)
+    except ParameterError as exc:
+        raise InputError(str(exc).partition("; use the linear curving")[0]) from None
+    out = output_folder(args)
+    if dry_run(args):
+        return 0
+    result = curving_sensitivity(nonlinear, curve, parameters=names, objectives=[args.objective])
+    found = result.objectives[args.objective]
+    if found.why:  # no number where the objective has none or no derivative
+        what = "has no value" if found.value is None else "is not differentiable here"
+        raise AnalysisError(f"the {found.words} {what}: {found.why}")
+    figure = plots.tornado_figure(
+        found.rows, vehicle.name, vehicle.parameter_set,
+        quantity=f"the {found.words} on {_curve_short(curve)}",
+    )  # fmt: skip
+    files = [out.write_text("curving_sensitivity.csv", tables.curving_sensitivity_csv(found)),
+             out.save_figure("curving_sensitivity.png", figure)]  # fmt: skip
+    if args.json:
+        summary = result.as_dict(args.objective)
+        print_json({**summary, "contact": contact.words(), "files": [str(f) for f in files]})
+        return 0
+    print("\n".join([*_curving_lines(result, found, contact.words()), *map(str, files)]))
+    return 0
+
+
+def _curve_short(c):
+    return f"R {c.radius_m:g} m, cant {c.cant_mm:.0f} mm, {c.speed / KMH:g} km/h"
+
+
+def _curving_names(patterns, names):
+    """The names among `names` (the model's parameters and the creep law's) matching any
+    of the --parameters patterns, or None (all)."""
+    import fnmatch
+
+    from ..vehicle.parameters import suggest
+
+    if not patterns:
+        return None
+    out = []
+    for pattern in patterns:
+        matched = [n for n in names if fnmatch.fnmatchcase(n, pattern)]
+        if not matched:
+            raise InputError(f"--parameters {pattern}: no parameter of the model or the creep "
+                             f"law matches{suggest(pattern, names)}")  # fmt: skip
+        out += [n for n in matched if n not in out]
+    return out
+
+
+def _curving_lines(result, found, contact_words):
+    from ..studies.tradeoff import curve_words
+
+    head = [f"{curve_words(result.curve)}; {contact_words}"]
+    head.append(f"{found.words} {found.value:.4g} {found.unit} at {found.at}")
+    if found.note:
+        head.append(f"note: {found.note}")
+    head.append(f"elasticity d ln({found.objective})/d ln(p), {result.method}; "
+                f"{result.seconds * 1e3:.0f} ms after the solve:")  # fmt: skip
+    head.append(f"{'parameter':<44} {'value':>12} {'unit':<8} {'elasticity [-]':>14}  note")
+    for r in found.rows:
+        e = "-" if r.elasticity is None else f"{r.elasticity:+.4f}"
+        head.append(f"{r.parameter:<44} {r.value:>12.5g} {r.unit:<8} {e:>14}  {r.note}")
+    return head
 
 
 def _sweep_command(command):
@@ -294,6 +404,10 @@ def cmd_sensitivity(args):
     from ..present.progress import bar
     from ..vehicle.parameters import select
 
+    if args.curve:
+        return _curving_sensitivity(args)
+    for option in CURVING_OPTIONS:
+        refuse_unused(args, option, "without --curve")
     if args.method != "fd":
         refuse_unused(args, "--step", "without --method fd")
     vehicle = load_vehicle(args)

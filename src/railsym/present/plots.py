@@ -216,8 +216,11 @@ def _draw_branches(locus, axes, shown, ranked):
         bottom.plot(speeds, freq[:, j], **style)
 
 
-def tornado_figure(rows, model, parameter_set, *, top_n=15):
-    """Horizontal bars of the elasticity of the critical speed, largest first."""
+def tornado_figure(
+    rows, model, parameter_set, *, top_n=15, quantity="the linear critical speed (dVc/Vc)/(dp/p)"
+):
+    """Horizontal bars of the elasticity of `quantity` (the critical speed, or a curving
+    objective), largest first."""
     rows = [r for r in rows if r.elasticity is not None][:top_n][::-1]
     fig, ax = plt.subplots(figsize=(8, 0.35 * len(rows) + 1.5))
     ax.barh(
@@ -226,7 +229,7 @@ def tornado_figure(rows, model, parameter_set, *, top_n=15):
         color=["C3" if r.elasticity < 0 else "C0" for r in rows],
     )
     ax.axvline(0, color="k", lw=0.8)
-    ax.set_xlabel("elasticity of the linear critical speed (dVc/Vc)/(dp/p) [-]")
+    ax.set_xlabel(f"elasticity of {quantity} [-]")
     ax.set_title(_title("Sensitivity", model, parameter_set))
     ax.grid(alpha=0.3, axis="x")
     return fig

@@ -81,6 +81,25 @@ def sensitivity_csv(result) -> str:
     return csv_text(header, rows)
 
 
+def curving_sensitivity_csv(found) -> str:
+    """One row per parameter of a curving objective's elasticities (railsym.studies
+    .curving_sensitivity.ObjectiveSensitivity), ranked; the gradient in the objective's
+    unit per the parameter's."""
+    header = ["parameter", "value", "unit", "elasticity", f"gradient_{found.unit}_per_unit", "note"]
+    rows = [
+        [
+            r.parameter,
+            f"{r.value:.6g}",
+            r.unit,
+            "" if r.elasticity is None else f"{r.elasticity:.6g}",
+            "" if r.gradient is None else f"{r.gradient:.6g}",
+            r.note or found.why,
+        ]
+        for r in found.rows
+    ]
+    return csv_text(header, rows)
+
+
 #: Columns an amplitude sweep adds: the contact quantities at each amplitude.
 CONTACT_COLUMNS = ("equivalent_conicity", "contact_angle_tangent", "contact_angle_slope_per_m")
 
