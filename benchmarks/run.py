@@ -240,7 +240,48 @@ def _curving():
     alone = best(lambda: [steady_curving(nonlinear, c) for c in curves], repeat=1)
     row("steady curving, 20 radii 3000-200 m, each continued from the last (vs each from "
         "straight track)", sweep, alone, "<= 0.5 s")  # fmt: skip
+    _curving_sensitivity(nonlinear, curve)
     _dynamic_curving(nonlinear)
+
+
+def _curving_sensitivity(nonlinear, curve):
+    """The elasticities of the four curving objectives to every parameter in one curve,
+    exact, after the steady solve (vs central differences of +-1e-5, each side a new
+    vehicle re-solved from straight track, as a user of steady_curving would)."""
+    from railsym.curving.results import curving_result
+    from railsym.curving.steady import steady_curving
+    from railsym.studies.curving_sensitivity import curving_sensitivity
+    from railsym.studies.tradeoff import curve_objectives
+
+    solution = steady_curving(nonlinear, curve)
+    found = curving_sensitivity(nonlinear, curve, solution=solution)
+    ours = best(lambda: curving_sensitivity(nonlinear, curve, solution=solution), repeat=5)
+    names = [r.parameter for r in found.objectives["T_gamma"].rows if r.elasticity is not None]
+    start, baseline = time.perf_counter(), None
+    for k, name in enumerate(names):
+        for factor in (1 + 1e-5, 1 - 1e-5):
+            other = _scaled(nonlinear, name, factor)
+            curve_objectives(curving_result(steady_curving(other, curve)))
+        if time.perf_counter() - start > BASELINE_LIMIT_S:
+            break
+        if k == len(names) - 1:
+            baseline = time.perf_counter() - start
+    row(f"curving elasticities, 4 objectives x all {len(names)} differentiable parameters, "
+        "one curve, exact after the solve (vs central differences re-solving each side "
+        "from straight track)", ours, baseline, "<= 50 ms")  # fmt: skip
+
+
+def _scaled(nonlinear, name, factor):
+    """The NonlinearVehicle with a model or creep-law parameter scaled by `factor`."""
+    from railsym.nonlinear import NonlinearVehicle
+
+    law, vehicle = nonlinear.law, nonlinear.linear
+    if name in law.values:
+        law = type(law)(**(law.values | {name: law.values[name] * factor}))
+    else:
+        vehicle = vehicle.with_values({name: vehicle[name] * factor})
+    return NonlinearVehicle(vehicle, table=nonlinear.table, creep=law,
+                            contact_smoothing=nonlinear.contact_smoothing)  # fmt: skip
 
 
 def _dynamic_curving(nonlinear):

@@ -171,6 +171,7 @@ PUBLIC = [
     "linear_contact",
     "with_contact",
     "on_profiles",
+    "curving_sensitivity",
     "tradeoff",
     "pareto_front",
     "RailsymError",
