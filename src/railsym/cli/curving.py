@@ -53,8 +53,15 @@ def register(command):
 
 
 def curving_contact_options(p):
-    """The creep law's options, the contact table's smoothing and --linear."""
+    """The creep law's options, the contact table's smoothing, --linear and --two-point."""
     _contact_options(p)
+    smoothing_option(p)
+    p.add_argument("--linear", action="store_true", help="the linear model's K(V) x = F xi")
+    two_point_option(p)
+
+
+def smoothing_option(p):
+    """--contact-smoothing, at curving's default."""
     add(
         p,
         "--contact-smoothing",
@@ -64,8 +71,6 @@ def curving_contact_options(p):
         help="half-width [mm] of the kernel the contact table is smoothed with (0 to 5 mm; "
         f"default {CONTACT_SMOOTHING_MM:g}: lets Newton pass a contact-point jump)",
     )
-    p.add_argument("--linear", action="store_true", help="the linear model's K(V) x = F xi")
-    two_point_option(p)
 
 
 def _curve_options(p):
