@@ -10,6 +10,7 @@ Im >= 0. Whether it is stable, unstable or undamped is the spectrum's verdict.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from itertools import repeat
 
 import numpy as np
 
@@ -178,37 +179,33 @@ def name_modes(meta, found: Spectrum):
     """Mode objects of every eigenvalue of a spectrum computed with eigenvectors, each named
     by railsym.naming and unique among the modes at this speed (a conjugate pair shares
     its name)."""
-    coords = meta.coordinates
     energy = found.shares
-    top = np.argmax(energy, axis=0)
-    car_share = energy[found.groups.car_body].sum(axis=0)
+    names = tuple(c.name for c in meta.coordinates)
+    dominant = [names[i] for i in np.argmax(energy, axis=0).tolist()]
+    car_share = energy[found.groups.car_body].sum(axis=0).tolist()
     frequency = np.abs(found.values.imag) / (2 * np.pi)
-    names = tuple(c.name for c in coords)
-    primary = found.kind_mask(Kind.PRIMARY)
-    namer = Namer(meta)
+    kinds = [Kind.PRIMARY if p else Kind.SECONDARY for p in found.kind_mask(Kind.PRIMARY)]
+    namer = Namer.of(meta)
     per_body, per_group = namer.shares(energy)
     labels = _labels(namer, found, frequency, per_body)
     groups = [str(g) for g in namer.groups]
     group_shares = np.round(per_group, 4).T.tolist()
-    shapes = _normalised(found.vectors)
-    out = [
-        Mode(
-            lam,
-            float(frequency[k]),
-            float(found.damping_ratios[k]),
-            labels[k],
-            names[top[k]],
-            float(car_share[k]),
-            stability=found.stability(k),
-            oscillatory=bool(found.oscillatory[k]),
-            kind=Kind.PRIMARY if primary[k] else Kind.SECONDARY,
-            energy=energy[:, k],
-            coordinate_names=names,
-            group_shares=dict(zip(groups, group_shares[k], strict=True)),
-            shape=shapes[:, k],
-        )
-        for k, lam in enumerate(found.values.tolist())
-    ]
+    columns = {  # Mode's fields in its order, one entry per eigenvalue
+        "eigenvalue": found.values.tolist(),
+        "frequency_hz": frequency.tolist(),
+        "damping_ratio": found.damping_ratios.tolist(),
+        "name": labels,
+        "coordinate": dominant,
+        "car_body_share": car_share,
+        "stability": found.verdicts,
+        "oscillatory": found.oscillatory.tolist(),
+        "kind": kinds,
+        "energy": energy.T,
+        "coordinate_names": repeat(names),
+        "group_shares": (dict(zip(groups, row, strict=True)) for row in group_shares),
+        "shape": _normalised(found.vectors).T,
+    }
+    out = [Mode(*fields) for fields in zip(*columns.values(), strict=False)]
     out.sort(key=lambda m: (round(m.frequency_hz, 9), m.eigenvalue.real, -m.eigenvalue.imag))
     return tuple(out)
 
@@ -222,7 +219,7 @@ def _normalised(vectors):
 def mode_labels(meta, found: Spectrum):
     """The name of each eigenvalue of `found` (in its order), as `analyse` names it: the
     root locus names its points with this, so that a branch agrees with `modes`."""
-    namer = Namer(meta)
+    namer = Namer.of(meta)
     per_body, _ = namer.shares(found.shares)
     return _labels(namer, found, np.abs(found.values.imag) / (2 * np.pi), per_body)
 
@@ -233,9 +230,11 @@ def _labels(namer, found, frequency, per_body):
     values = found.values
     lower = found.oscillatory & (values.imag < 0)
     representatives = np.flatnonzero(~lower)
-    raw = [
-        namer.name(found.vectors[:, k], found.shares[:, k], per_body[:, k]) for k in representatives
-    ]
+    raw = namer.names(
+        found.vectors[:, representatives],
+        found.shares[:, representatives],
+        per_body[:, representatives],
+    )
     named = np.empty(len(values), dtype=object)
     named[representatives] = unique(raw, frequency[representatives].tolist())
     others = np.flatnonzero(lower)

@@ -23,6 +23,9 @@ height (railsym.linear.modal.Mode.roll_centre_m), and no reader has to trust the
 
 from __future__ import annotations
 
+from functools import lru_cache
+from types import SimpleNamespace
+
 import numpy as np
 
 from ..contract import Group
@@ -46,13 +49,9 @@ def roll_centre(y, roll) -> float:
     return float((y / roll).real) if roll != 0 else np.inf
 
 
-def _phase(a, b):
-    """'in phase' or 'anti-phase' of two amplitude vectors."""
-    return "in phase" if np.vdot(b, a).real >= 0 else "anti-phase"
-
-
 class Namer:
-    """Names the modes of one model (its bodies, groups and coordinates)."""
+    """Names the modes of one model (its bodies, groups and coordinates): every mode at once,
+    from matrix products and a few comparisons per body group."""
 
     def __init__(self, meta):
         self.bodies = [b.name for b in meta.bodies]
@@ -64,18 +63,28 @@ class Namer:
         self.members = {
             g: [k for k, b in enumerate(self.bodies) if self.group[b] == g] for g in self.groups
         }
-        # per group: its coordinates and their motion (numbered in order of appearance)
+        # per group: its coordinates ordered by motion (numbered in order of appearance),
+        # where each motion's run starts, and the motions
         self.motion_of = {}
         for g, members in self.members.items():
             rows = [i for i, body in enumerate(self.body_of) if body in members]
             dofs = list(dict.fromkeys(meta.coordinates[i].dof for i in rows))
-            codes = [dofs.index(meta.coordinates[i].dof) for i in rows]
-            self.motion_of[g] = (np.array(rows), np.array(codes), dofs)
+            codes = np.array([dofs.index(meta.coordinates[i].dof) for i in rows])
+            order = np.argsort(codes, kind="stable")
+            starts = np.searchsorted(codes[order], np.arange(len(dofs)))
+            self.motion_of[g] = (np.array(rows)[order], starts, dofs)
         self.coordinate_to_body = np.zeros((len(self.bodies), len(self.body_of)))
         self.coordinate_to_body[self.body_of, np.arange(len(self.body_of))] = 1.0
         self.body_to_group = np.zeros((len(self.groups), len(self.bodies)))
         for k, b in enumerate(self.bodies):
             self.body_to_group[self.groups.index(self.group[b]), k] = 1.0
+        self._pairs = {}  # (group, dof) -> the coordinate pairs its phase pattern compares
+
+    @classmethod
+    def of(cls, meta):
+        """The namer of a model's bodies and coordinates, built once for them (a report
+        names the modes at hundreds of speeds, a study at thousands of parameter sets)."""
+        return _namer(meta.bodies, meta.coordinates)
 
     def shares(self, energy):
         """(share per body, share per group, in the order of `groups`) of the kinetic
@@ -84,39 +93,73 @@ class Namer:
         return per_body, self.body_to_group @ per_body
 
     def name(self, q, energy, per_body=None):
+        """The name of one mode (displacement shape q, energy shares per coordinate)."""
         if per_body is None:
             per_body = self.shares(energy)[0]
-        per_group = self.body_to_group @ per_body
-        group = self.groups[int(np.argmax(per_group))]
+        return self.names(q[:, None], energy[:, None], per_body[:, None])[0]
+
+    def names(self, q, energy, per_body):
+        """The name of each mode (columns of q, energy and per_body): by the group with the
+        largest share of its energy, each group's modes named together."""
+        group_of = np.argmax(self.body_to_group @ per_body, axis=0)
+        out = [""] * q.shape[1]
+        for g, group in enumerate(self.groups):
+            cols = np.flatnonzero(group_of == g)
+            if len(cols):
+                found = self._group_names(group, q[:, cols], energy[:, cols], per_body[:, cols])
+                for k, name in zip(cols.tolist(), found, strict=True):
+                    out[k] = name
+        return out
+
+    def _group_names(self, group, q, energy, per_body):
+        """The names of modes whose largest share is in `group`: a body holding DOMINANT
+        of the group's energy names the mode, else the group with its phase pattern."""
         members = self.members[group]
-        total = max(float(per_body[members].sum()), 1e-300)
-        motions = self._motions(energy, group, total)
-        motion = self._motion(group, motions, q, members)
-        top = max(members, key=lambda k: per_body[k])
-        if len(members) == 1 or per_body[top] >= DOMINANT * total:
-            return f"{self.label[self.bodies[top]]} {motion}"
-        return f"{GROUP_NAMES.get(group, group)} {motion}{self._pattern(q, members, motions)}"
+        body = per_body[members]
+        total = np.maximum(body.sum(axis=0), 1e-300)
+        rows, starts, dofs = self.motion_of[group]
+        share = np.add.reduceat(energy[rows], starts, axis=0) / total  # per motion
+        order = np.argsort(-share, axis=0, kind="stable")
+        motions = self._motions(group, q, share, order, members)
+        top = np.argmax(body, axis=0)
+        alone = body[top, np.arange(len(top))] >= DOMINANT * total
+        alone |= len(members) == 1
+        out = [
+            f"{self.label[self.bodies[members[t]]] if lone else GROUP_NAMES.get(group, group)} "
+            f"{motion}"
+            for t, lone, motion in zip(top.tolist(), alone.tolist(), motions, strict=True)
+        ]
+        first = order[0]
+        for d in np.unique(first[~alone]).tolist():
+            cols = np.flatnonzero(~alone & (first == d))
+            patterns = self._patterns(q[:, cols], members, dofs[d])
+            for k, pattern in zip(cols.tolist(), patterns, strict=True):
+                out[k] += pattern
+        return out
 
-    def _motions(self, energy, group, total):
-        """{dof: share of the group's energy}, largest first."""
-        rows, codes, dofs = self.motion_of[group]
-        share = np.bincount(codes, energy[rows], len(dofs)) / total
-        return {dofs[k]: float(share[k]) for k in np.argsort(-share, kind="stable")}
+    def _motions(self, group, q, share, order, members):
+        """The motion word of each mode: its group's largest motion, or sway (car body)
+        and lateral-yaw (running gear) where two motions each hold COMBINED of it."""
+        dofs = self.motion_of[group][2]
 
-    def _motion(self, group, motions, q, members):
-        dofs = list(motions)
-        first = dofs[0]
-        if group is Group.CAR_BODY:
-            if (
-                {"y", "roll"} <= {d for d in dofs[:2]}
-                and motions.get("roll", 0) >= COMBINED
-                and motions.get("y", 0) >= COMBINED
-            ):
-                return self._sway(q, self.bodies[members[0]])
-            return {"z": "bounce"}.get(first, MOTION[first])
-        if motions.get("y", 0) >= COMBINED and motions.get("yaw", 0) >= COMBINED:
-            return "lateral-yaw"
-        return MOTION[first]
+        def held(dof):
+            if dof not in dofs:
+                return np.zeros(share.shape[1], dtype=bool)
+            return share[dofs.index(dof)] >= COMBINED
+
+        words = dict(MOTION, z="bounce") if group is Group.CAR_BODY else MOTION
+        out = [words[dofs[d]] for d in order[0].tolist()]
+        if group is not Group.CAR_BODY:
+            for k in np.flatnonzero(held("y") & held("yaw")).tolist():
+                out[k] = "lateral-yaw"
+            return out
+        if "y" in dofs and "roll" in dofs:  # a sway: y and roll are its two largest motions
+            y, roll = dofs.index("y"), dofs.index("roll")
+            top_two = (order[0] == y) & (order[1] == roll) | (order[0] == roll) & (order[1] == y)
+            body = self.bodies[members[0]]
+            for k in np.flatnonzero(top_two & held("y") & held("roll")).tolist():
+                out[k] = self._sway(q[:, k], body)
+        return out
 
     def _sway(self, q, body):
         """Lower sway when the roll centre lies above the centre of gravity, upper sway
@@ -124,25 +167,53 @@ class Namer:
         y, roll = q[self.index[(body, "y")]], q[self.index[(body, "roll")]]
         return "lower sway" if roll_centre(y, roll) > 0 else "upper sway"
 
-    def _pattern(self, q, members, motions):
-        """The phase pattern of a group in which no single body dominates."""
-        dof = next(iter(motions))
-        names = [self.bodies[k] for k in members]
+    def _patterns(self, q, members, dof):
+        """The phase pattern of each mode (columns of q) of a group in which no single
+        body dominates, by the motion `dof`."""
+        pairs = self._pattern_pairs(members, dof)
+        if pairs is None:
+            return [""] * q.shape[1]
+        front, rear = pairs[0]
+        bogies = _phases(q[front], q[rear])
+        if len(pairs) == 1:
+            return [f", {b}" for b in bogies]
+        leading, trailing = pairs[1]
+        axles = _phases(q[leading], q[trailing])
+        return [f": bogies {b}, axles {a}" for b, a in zip(bogies, axles, strict=True)]
 
-        def amplitude(selected):
-            return np.array([q[self.index[(n, dof)]] for n in selected])
+    def _pattern_pairs(self, members, dof):
+        """((front, rear) coordinates[, (leading, trailing) ones]) of the members' `dof`,
+        or None where the group has no front-rear pattern."""
+        key = (tuple(members), dof)
+        if key not in self._pairs:
+            names = [self.bodies[k] for k in members]
 
-        front = [n for n in names if n.startswith("front")]
-        rear = [n for n in names if n.startswith("rear")]
-        if len(front) != len(rear) or not front:
-            return ""
-        if len(front) == 1:
-            return f", {_phase(amplitude(front), amplitude(rear))}"
-        leading = [n for n in names if "leading" in n]
-        trailing = [n for n in names if "trailing" in n]
-        bogies = _phase(amplitude(front), amplitude(rear))
-        axles = _phase(amplitude(leading), amplitude(trailing))
-        return f": bogies {bogies}, axles {axles}"
+            def rows(selected):
+                return np.array([self.index[(n, dof)] for n in selected], dtype=int)
+
+            front = [n for n in names if n.startswith("front")]
+            rear = [n for n in names if n.startswith("rear")]
+            if len(front) != len(rear) or not front:
+                self._pairs[key] = None
+            elif len(front) == 1:
+                self._pairs[key] = ((rows(front), rows(rear)),)
+            else:
+                leading = [n for n in names if "leading" in n]
+                trailing = [n for n in names if "trailing" in n]
+                pairs = ((rows(front), rows(rear)), (rows(leading), rows(trailing)))
+                self._pairs[key] = pairs
+        return self._pairs[key]
+
+
+@lru_cache(maxsize=16)
+def _namer(bodies, coordinates):
+    return Namer(SimpleNamespace(bodies=bodies, coordinates=coordinates))
+
+
+def _phases(a, b):
+    """'in phase' or 'anti-phase' of each column pair of amplitude arrays."""
+    together = (np.conj(b) * a).real.sum(axis=0) >= 0
+    return ["in phase" if t else "anti-phase" for t in together.tolist()]
 
 
 def unique(names, frequencies):

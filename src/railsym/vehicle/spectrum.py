@@ -169,10 +169,13 @@ class Spectrum:
         magnitude = np.maximum(np.abs(self.values), 1e-300)
         return np.where(self.neutral, 0.0, -self.values.real / magnitude)
 
-    def stability(self, k) -> Stability:
-        if self.unstable[k]:
-            return Stability.UNSTABLE
-        return Stability.UNDAMPED if self.neutral[k] else Stability.STABLE
+    @cached_property
+    def verdicts(self):
+        """The Stability of each eigenvalue, in order."""
+        return [
+            Stability.UNSTABLE if up else Stability.UNDAMPED if flat else Stability.STABLE
+            for up, flat in zip(self.unstable.tolist(), self.neutral.tolist(), strict=True)
+        ]
 
     def growth(self, mask=None) -> float:
         """Largest real part that is not rounding (neutral modes count as just stable):
