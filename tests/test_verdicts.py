@@ -5,6 +5,7 @@ import json
 
 import numpy as np
 import pytest
+import scipy.linalg
 from conftest import PAPER_FIT, load, random_parameters, run, vehicle
 
 import railsym
@@ -250,6 +251,21 @@ def test_no_growing_eigenvalue_is_called_neutral(seed):
 def _solved(A):
     out = solve(A)
     return out.values, out.bounds
+
+
+def test_solved_vectors_are_the_unbalanced_matrixs_where_balancing_permutes_and_scales():
+    """The solver works on the balanced matrix B = T^-1 A T; the vectors it returns are A's
+    (T applied as the permutation and scaling it is). A row and a column with only their
+    diagonal entry are permuted aside; a big entry is scaled."""
+    rng = np.random.default_rng(3)
+    A = rng.normal(size=(6, 6))
+    A[3, :], A[3, 3] = 0.0, 2.0
+    A[:, 1], A[1, 1] = 0.0, -1.0
+    A[0, 4] = 1e6
+    found = solve(A, vectors=True)
+    assert (scipy.linalg.matrix_balance(A, separate=True)[1][1] != np.arange(6)).any()
+    x = found.vectors
+    assert np.abs(A @ x - x * found.values).max() <= 1e-9 * np.abs(A).max()
 
 
 def test_hunting_kinds_agree_with_the_verdict_at_the_range_start(capsys):

@@ -69,13 +69,21 @@ def solve(A, *, vectors=False, speed=None) -> Solved:
             values = scipy.linalg.eigvals(balanced, check_finite=False)
             if not np.any(np.abs(values.real) <= SUSPECT * unit):
                 return Solved(values, np.full(len(values), unit))
-        balanced, transform = scipy.linalg.matrix_balance(A, permute=True, scale=True)
+        balanced, (scaling, permutation) = scipy.linalg.matrix_balance(
+            A, permute=True, scale=True, separate=True
+        )
         unit = SAFETY * np.finfo(float).eps * float(np.linalg.norm(balanced, 1))
-        values, right = scipy.linalg.eig(balanced, check_finite=False)
+        values, right = np.linalg.eig(balanced)
+        values, right = values.astype(complex, copy=False), right.astype(complex, copy=False)
         conditioning = _conditioning(balanced, right)
     except (np.linalg.LinAlgError, ValueError) as exc:
         raise AnalysisError(f"eigen-solver failed{where}: {exc}") from None
-    return Solved(values, unit / conditioning, transform @ right if vectors else None)
+    if not vectors:
+        return Solved(values, unit / conditioning)
+    # A = T B T^-1 with T = diag(scaling)[inverse permutation]: A's vectors are T's rows
+    inverse = np.empty_like(permutation)
+    inverse[permutation] = np.arange(len(permutation))
+    return Solved(values, unit / conditioning, scaling[inverse, None] * right[inverse])
 
 
 def _conditioning(balanced, right):
@@ -298,7 +306,10 @@ NON_FINITE = (
 
 
 def _cho_solve(factor, rhs):
-    from scipy.linalg import solve_triangular
-
-    y = solve_triangular(factor, rhs, lower=True)
-    return solve_triangular(factor.T, y, lower=False)
+    """M^-1 rhs from M's lower Cholesky factor L (C order, so its transpose is L^T in
+    LAPACK's column order): L y = rhs, then L^T x = y, by LAPACK without scipy's checks
+    (the factor's pivots are checked positive, rhs finite)."""
+    upper = factor.T
+    y, _ = scipy.linalg.lapack.dtrtrs(upper, rhs, lower=0, trans=1)
+    x, _ = scipy.linalg.lapack.dtrtrs(upper, y, lower=0, trans=0)
+    return x

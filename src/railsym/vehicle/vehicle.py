@@ -187,25 +187,26 @@ class Vehicle:
 
     # -- the speed structure -------------------------------------------------------------
     def _stamp(self):
-        """A(V) = sum_p V^p A_p: -M^-1 K_p and -M^-1 C_p stamped into the lower blocks."""
+        """A(V) = sum_p V^p A_p: -M^-1 K_p and -M^-1 C_p stamped into the lower blocks, every
+        term solved against one factor of M in one call."""
         terms, names = self.terms, list(self.coordinates)
         kinds = [t.matrix for t in self.model.terms]
         M = terms[[k for k, t in enumerate(kinds) if t == "M"]].sum(axis=0)
         n = M.shape[0]
         self.mass, self.mass_diagonal, self.n = M, np.diag(M).copy(), n
-        solve = mass_solver(M, names=names)  # one factor of M for every term
-        self.powers = {0: np.block([[np.zeros((n, n)), np.eye(n)], [np.zeros((n, 2 * n))]])}
+        solve = mass_solver(M, names=names)
+        others = [k for k, t in enumerate(kinds) if t != "M"]
+        solved = -solve(np.concatenate([terms[k] for k in others], axis=1)) if others else None
+        self.powers = {0: np.eye(2 * n, k=n)}  # dq/dt = q'
         self.stiffness = {}
-        for k, term in enumerate(self.model.terms):
-            if term.matrix == "M":
-                continue
-            block = np.zeros((2 * n, 2 * n))
+        for j, k in enumerate(others):
+            term = self.model.terms[k]
+            block = self.powers.setdefault(term.power, np.zeros((2 * n, 2 * n)))
             if term.matrix == "K":
-                block[n:, :n] = -solve(terms[k])
+                block[n:, :n] += solved[:, j * n : (j + 1) * n]
                 self.stiffness[term.power] = self.stiffness.get(term.power, 0.0) + terms[k]
             else:
-                block[n:, n:] = -solve(terms[k])
-            self.powers[term.power] = self.powers.get(term.power, 0.0) + block
+                block[n:, n:] += solved[:, j * n : (j + 1) * n]
 
     def _split(self, blocks):
         """The generator's decoupled blocks (the whole model when it declares none)."""
