@@ -9,7 +9,7 @@ Im >= 0. Whether it is stable, unstable or undamped is the spectrum's verdict.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from itertools import repeat
 
 import numpy as np
@@ -189,10 +189,10 @@ def name_modes(meta, found: Spectrum):
     per_body, per_group = namer.shares(energy)
     labels = _labels(namer, found, frequency, per_body)
     groups = [str(g) for g in namer.groups]
-    group_shares = np.round(per_group, 4).T.tolist()
+    values, hz = found.values.tolist(), frequency.tolist()
     columns = {  # Mode's fields in its order, one entry per eigenvalue
-        "eigenvalue": found.values.tolist(),
-        "frequency_hz": frequency.tolist(),
+        "eigenvalue": values,
+        "frequency_hz": hz,
         "damping_ratio": found.damping_ratios.tolist(),
         "name": labels,
         "coordinate": dominant,
@@ -202,12 +202,26 @@ def name_modes(meta, found: Spectrum):
         "kind": kinds,
         "energy": energy.T,
         "coordinate_names": repeat(names),
-        "group_shares": (dict(zip(groups, row, strict=True)) for row in group_shares),
+        "group_shares": [
+            dict(zip(groups, row, strict=True)) for row in np.round(per_group, 4).T.tolist()
+        ],
         "shape": _normalised(found.vectors).T,
     }
-    out = [Mode(*fields) for fields in zip(*columns.values(), strict=False)]
-    out.sort(key=lambda m: (round(m.frequency_hz, 9), m.eigenvalue.real, -m.eigenvalue.imag))
-    return tuple(out)
+    made = [_mode(fields) for fields in zip(*columns.values(), strict=False)]
+    keys = [(round(f, 9), lam.real, -lam.imag) for f, lam in zip(hz, values, strict=True)]
+    return tuple(made[k] for k in sorted(range(len(made)), key=keys.__getitem__))
+
+
+_MODE_FIELDS = tuple(f.name for f in fields(Mode))
+
+
+def _mode(values):
+    """A Mode from the values of all its fields in order, set as the frozen dataclass's
+    __init__ would set them but without its object.__setattr__ per field (the cost of
+    naming 74 modes would otherwise rival the eigen-solve's)."""
+    mode = object.__new__(Mode)
+    mode.__dict__.update(zip(_MODE_FIELDS, values, strict=True))
+    return mode
 
 
 def _normalised(vectors):

@@ -51,7 +51,7 @@ def roll_centre(y, roll) -> float:
 
 class Namer:
     """Names the modes of one model (its bodies, groups and coordinates): every mode at once,
-    from matrix products and a few comparisons per body group."""
+    from two matrix products (energy per body, per group and motion) and comparisons."""
 
     def __init__(self, meta):
         self.bodies = [b.name for b in meta.bodies]
@@ -63,22 +63,42 @@ class Namer:
         self.members = {
             g: [k for k, b in enumerate(self.bodies) if self.group[b] == g] for g in self.groups
         }
-        # per group: its coordinates ordered by motion (numbered in order of appearance),
-        # where each motion's run starts, and the motions
-        self.motion_of = {}
-        for g, members in self.members.items():
-            rows = [i for i, body in enumerate(self.body_of) if body in members]
-            dofs = list(dict.fromkeys(meta.coordinates[i].dof for i in rows))
-            codes = np.array([dofs.index(meta.coordinates[i].dof) for i in rows])
-            order = np.argsort(codes, kind="stable")
-            starts = np.searchsorted(codes[order], np.arange(len(dofs)))
-            self.motion_of[g] = (np.array(rows)[order], starts, dofs)
         self.coordinate_to_body = np.zeros((len(self.bodies), len(self.body_of)))
         self.coordinate_to_body[self.body_of, np.arange(len(self.body_of))] = 1.0
         self.body_to_group = np.zeros((len(self.groups), len(self.bodies)))
         for k, b in enumerate(self.bodies):
             self.body_to_group[self.groups.index(self.group[b]), k] = 1.0
-        self._pairs = {}  # (group, dof) -> the coordinate pairs its phase pattern compares
+        self._motions_of(meta.coordinates)
+        self._patterns_of()
+
+    def _motions_of(self, coordinates):
+        """Each group's motions (dofs in order of appearance): `motion_sum` sums a mode's
+        energy per (group, motion) in one product; `slots[g]` are group g's rows of it
+        (padded with the row after the last, which the mode names never reach)."""
+        pairs = [
+            (g, dof)
+            for g in self.groups
+            for dof in dict.fromkeys(c.dof for c in coordinates if self.group[c.body] == g)
+        ]
+        self.motion_sum = np.zeros((len(pairs), len(coordinates)))
+        for i, c in enumerate(coordinates):
+            self.motion_sum[pairs.index((self.group[c.body], c.dof)), i] = 1.0
+        self.dofs = [[d for h, d in pairs if h == g] for g in self.groups]
+        width = max(len(d) for d in self.dofs)
+        self.slots = np.full((len(self.groups), width), len(pairs))
+        self.words = np.full((len(self.groups), width), "", dtype=object)
+        for g, (group, dofs) in enumerate(zip(self.groups, self.dofs, strict=True)):
+            self.slots[g, : len(dofs)] = [pairs.index((group, d)) for d in dofs]
+            words = dict(MOTION, z="bounce") if group is Group.CAR_BODY else MOTION
+            self.words[g, : len(dofs)] = [words[d] for d in dofs]
+        self.single = np.array([len(self.members[g]) == 1 for g in self.groups])
+        self.is_car = np.array([g is Group.CAR_BODY for g in self.groups])
+        # per motion that names a combination: its slot in each group, -1 where it has none
+        self.slot_of = {
+            dof: np.array([d.index(dof) if dof in d else -1 for d in self.dofs])
+            for dof in ("y", "roll", "yaw")
+        }
+        self.in_group = self.body_to_group.astype(bool)  # groups x bodies
 
     @classmethod
     def of(cls, meta):
@@ -99,66 +119,49 @@ class Namer:
         return self.names(q[:, None], energy[:, None], per_body[:, None])[0]
 
     def names(self, q, energy, per_body):
-        """The name of each mode (columns of q, energy and per_body): by the group with the
-        largest share of its energy, each group's modes named together."""
-        group_of = np.argmax(self.body_to_group @ per_body, axis=0)
-        out = [""] * q.shape[1]
-        for g, group in enumerate(self.groups):
-            cols = np.flatnonzero(group_of == g)
-            if len(cols):
-                found = self._group_names(group, q[:, cols], energy[:, cols], per_body[:, cols])
-                for k, name in zip(cols.tolist(), found, strict=True):
-                    out[k] = name
-        return out
-
-    def _group_names(self, group, q, energy, per_body):
-        """The names of modes whose largest share is in `group`: a body holding DOMINANT
-        of the group's energy names the mode, else the group with its phase pattern."""
-        members = self.members[group]
-        body = per_body[members]
-        total = np.maximum(body.sum(axis=0), 1e-300)
-        rows, starts, dofs = self.motion_of[group]
-        share = np.add.reduceat(energy[rows], starts, axis=0) / total  # per motion
+        """The name of each mode (columns of q, energy and per_body): the group with the
+        largest share of its energy, and in it the body holding DOMINANT of that share,
+        or else the group with its phase pattern; then the motion."""
+        columns = np.arange(q.shape[1])
+        per_group = self.body_to_group @ per_body
+        group = np.argmax(per_group, axis=0)
+        total = np.maximum(per_group[group, columns], 1e-300)
+        sums = np.vstack([self.motion_sum @ energy, np.full((1, len(columns)), -1.0)])
+        share = sums[self.slots[group].T, columns] / total  # the mode's group's motions
         order = np.argsort(-share, axis=0, kind="stable")
-        motions = self._motions(group, q, share, order, members)
-        top = np.argmax(body, axis=0)
-        alone = body[top, np.arange(len(top))] >= DOMINANT * total
-        alone |= len(members) == 1
-        out = [
-            f"{self.label[self.bodies[members[t]]] if lone else GROUP_NAMES.get(group, group)} "
-            f"{motion}"
-            for t, lone, motion in zip(top.tolist(), alone.tolist(), motions, strict=True)
+        motions = self._motion_words(q, group, share, order)
+        top = np.argmax(np.where(self.in_group[group].T, per_body, -1.0), axis=0)
+        alone = (per_body[top, columns] >= DOMINANT * total) | self.single[group]
+        who = [
+            self.label[self.bodies[t]] if lone else GROUP_NAMES.get(self.groups[g], self.groups[g])
+            for t, lone, g in zip(top.tolist(), alone.tolist(), group.tolist(), strict=True)
         ]
-        first = order[0]
-        for d in np.unique(first[~alone]).tolist():
-            cols = np.flatnonzero(~alone & (first == d))
-            patterns = self._patterns(q[:, cols], members, dofs[d])
-            for k, pattern in zip(cols.tolist(), patterns, strict=True):
-                out[k] += pattern
+        out = [f"{w} {motion}" for w, motion in zip(who, motions, strict=True)]
+        patterned = np.flatnonzero(~alone & (self.pattern_kind[group, order[0]] > 0))
+        for k, pattern in zip(
+            patterned.tolist(), self._patterns(q, group, order[0], patterned), strict=True
+        ):
+            out[k] += pattern
         return out
 
-    def _motions(self, group, q, share, order, members):
+    def _motion_words(self, q, group, share, order):
         """The motion word of each mode: its group's largest motion, or sway (car body)
         and lateral-yaw (running gear) where two motions each hold COMBINED of it."""
-        dofs = self.motion_of[group][2]
+        columns = np.arange(len(group))
+        out = self.words[group, order[0]].tolist()
+        slot = {dof: where[group] for dof, where in self.slot_of.items()}
 
         def held(dof):
-            if dof not in dofs:
-                return np.zeros(share.shape[1], dtype=bool)
-            return share[dofs.index(dof)] >= COMBINED
+            return (slot[dof] >= 0) & (share[slot[dof], columns] >= COMBINED)
 
-        words = dict(MOTION, z="bounce") if group is Group.CAR_BODY else MOTION
-        out = [words[dofs[d]] for d in order[0].tolist()]
-        if group is not Group.CAR_BODY:
-            for k in np.flatnonzero(held("y") & held("yaw")).tolist():
-                out[k] = "lateral-yaw"
-            return out
-        if "y" in dofs and "roll" in dofs:  # a sway: y and roll are its two largest motions
-            y, roll = dofs.index("y"), dofs.index("roll")
-            top_two = (order[0] == y) & (order[1] == roll) | (order[0] == roll) & (order[1] == y)
-            body = self.bodies[members[0]]
-            for k in np.flatnonzero(top_two & held("y") & held("roll")).tolist():
-                out[k] = self._sway(q[:, k], body)
+        car = self.is_car[group]
+        for k in np.flatnonzero(~car & held("y") & held("yaw")).tolist():
+            out[k] = "lateral-yaw"
+        first, second = order[0], order[min(1, len(order) - 1)]
+        y, roll = slot["y"], slot["roll"]
+        top_two = (first == y) & (second == roll) | (first == roll) & (second == y)
+        for k in np.flatnonzero(car & top_two & held("y") & held("roll")).tolist():
+            out[k] = self._sway(q[:, k], self.bodies[self.members[Group.CAR_BODY][0]])
         return out
 
     def _sway(self, q, body):
@@ -167,42 +170,45 @@ class Namer:
         y, roll = q[self.index[(body, "y")]], q[self.index[(body, "roll")]]
         return "lower sway" if roll_centre(y, roll) > 0 else "upper sway"
 
-    def _patterns(self, q, members, dof):
-        """The phase pattern of each mode (columns of q) of a group in which no single
-        body dominates, by the motion `dof`."""
-        pairs = self._pattern_pairs(members, dof)
-        if pairs is None:
-            return [""] * q.shape[1]
-        front, rear = pairs[0]
-        bogies = _phases(q[front], q[rear])
-        if len(pairs) == 1:
-            return [f", {b}" for b in bogies]
-        leading, trailing = pairs[1]
-        axles = _phases(q[leading], q[trailing])
-        return [f": bogies {b}, axles {a}" for b, a in zip(bogies, axles, strict=True)]
-
-    def _pattern_pairs(self, members, dof):
-        """((front, rear) coordinates[, (leading, trailing) ones]) of the members' `dof`,
-        or None where the group has no front-rear pattern."""
-        key = (tuple(members), dof)
-        if key not in self._pairs:
-            names = [self.bodies[k] for k in members]
-
-            def rows(selected):
-                return np.array([self.index[(n, dof)] for n in selected], dtype=int)
-
+    def _patterns_of(self):
+        """Per group and motion, the phase pattern a mode without a dominant body is named
+        by: `pattern_kind` 0 (none: no front-rear pairs), 1 (front against rear), 2 (also
+        leading against trailing axles); `pattern_rows` the coordinates compared (front,
+        rear, leading, trailing; a body without that motion: the row past the last)."""
+        shape = self.slots.shape
+        self.pattern_kind = np.zeros(shape, dtype=int)
+        rows = []
+        for g, group in enumerate(self.groups):
+            names = [self.bodies[k] for k in self.members[group]]
             front = [n for n in names if n.startswith("front")]
             rear = [n for n in names if n.startswith("rear")]
             if len(front) != len(rear) or not front:
-                self._pairs[key] = None
-            elif len(front) == 1:
-                self._pairs[key] = ((rows(front), rows(rear)),)
-            else:
-                leading = [n for n in names if "leading" in n]
-                trailing = [n for n in names if "trailing" in n]
-                pairs = ((rows(front), rows(rear)), (rows(leading), rows(trailing)))
-                self._pairs[key] = pairs
-        return self._pairs[key]
+                continue
+            sides = [front, rear]
+            if len(front) > 1:
+                sides += [[n for n in names if word in n] for word in ("leading", "trailing")]
+            for d, dof in enumerate(self.dofs[g]):
+                self.pattern_kind[g, d] = 1 if len(front) == 1 else 2
+                rows.append((g, d, [[self.index.get((n, dof)) for n in side] for side in sides]))
+        width = max((len(side) for *_, sides in rows for side in sides), default=1)
+        missing = len(self.index)
+        self.pattern_rows = np.full((4, *shape, width), missing)
+        for g, d, sides in rows:
+            for s, side in enumerate(sides):
+                found = [missing if i is None else i for i in side]
+                self.pattern_rows[s, g, d, : len(found)] = found
+
+    def _patterns(self, q, group, motion, cols):
+        """The phase pattern of modes `cols` (of q) in `group` by their largest `motion`
+        (slot in the group's motions): ', in phase' or ': bogies ..., axles ...'."""
+        padded = np.vstack([q[:, cols], np.zeros((1, len(cols)))])  # the missing coordinate
+        g, d, picks = group[cols], motion[cols], np.arange(len(cols))
+        front, rear, leading, trailing = (padded[r[g, d].T, picks] for r in self.pattern_rows)
+        bogies, axles = _phases(front, rear), _phases(leading, trailing)
+        return [
+            f", {b}" if kind == 1 else f": bogies {b}, axles {a}"
+            for kind, b, a in zip(self.pattern_kind[g, d].tolist(), bogies, axles, strict=True)
+        ]
 
 
 @lru_cache(maxsize=16)

@@ -63,16 +63,12 @@ def solve(A, *, vectors=False, speed=None) -> Solved:
             "zeros in denominators (a radius, a mass)"
         )
     try:
+        balanced, lo, hi, scaling, _ = scipy.linalg.lapack.dgebal(A, scale=1, permute=1)
+        unit = SAFETY * np.finfo(float).eps * float(np.linalg.norm(balanced, 1))
         if not vectors:
-            balanced = scipy.linalg.lapack.dgebal(A, scale=1, permute=1)[0]
-            unit = SAFETY * np.finfo(float).eps * float(np.linalg.norm(balanced, 1))
             values = scipy.linalg.eigvals(balanced, check_finite=False)
             if not np.any(np.abs(values.real) <= SUSPECT * unit):
                 return Solved(values, np.full(len(values), unit))
-        balanced, (scaling, permutation) = scipy.linalg.matrix_balance(
-            A, permute=True, scale=True, separate=True
-        )
-        unit = SAFETY * np.finfo(float).eps * float(np.linalg.norm(balanced, 1))
         values, right = np.linalg.eig(balanced)
         values, right = values.astype(complex, copy=False), right.astype(complex, copy=False)
         conditioning = _conditioning(balanced, right)
@@ -80,10 +76,20 @@ def solve(A, *, vectors=False, speed=None) -> Solved:
         raise AnalysisError(f"eigen-solver failed{where}: {exc}") from None
     if not vectors:
         return Solved(values, unit / conditioning)
-    # A = T B T^-1 with T = diag(scaling)[inverse permutation]: A's vectors are T's rows
+    if lo == 0 and hi == len(A) - 1:  # B = T^-1 A T with T = diag(scaling): A's vectors
+        return Solved(values, unit / conditioning, scaling[:, None] * right)
+    return Solved(values, unit / conditioning, _unpermuted(A, right))
+
+
+def _unpermuted(A, right):
+    """A's eigenvectors from those of its balanced matrix B = T^-1 A T where the balancing
+    also permuted (scipy's bookkeeping of LAPACK's): T = diag(scaling)[inverse]."""
+    _, (scaling, permutation) = scipy.linalg.matrix_balance(
+        A, permute=True, scale=True, separate=True
+    )
     inverse = np.empty_like(permutation)
     inverse[permutation] = np.arange(len(permutation))
-    return Solved(values, unit / conditioning, scaling[inverse, None] * right[inverse])
+    return scaling[inverse, None] * right[inverse]
 
 
 def _conditioning(balanced, right):
@@ -130,11 +136,14 @@ class Groups:
     def of(cls, meta):
         groups = {b.name: b.group for b in meta.bodies}
         coords = meta.coordinates
-        return cls(
+        masks = (
             np.array([groups[c.body] is Group.CAR_BODY for c in coords]),
             np.array([groups[c.body] in (Group.BOGIE_FRAME, Group.WHEELSET) for c in coords]),
             np.array([c.dof in ("y", "roll", "yaw") for c in coords]),
         )
+        for mask in masks:  # shared by every vehicle of the model
+            mask.flags.writeable = False
+        return cls(*masks)
 
 
 def energy_shares(mass_diagonal, q_vectors):

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections import Counter, OrderedDict
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -51,7 +52,7 @@ class Vehicle:
         self.vector = model.vector(self.params)
         self.terms = model.coefficient_terms(self.vector)
         self._stamp()
-        self.groups = Groups.of(model.meta)
+        self.groups = _groups(model)
         self.blocks = self._split(model.meta.blocks or ())
         self._cache = OrderedDict()  # (block, speed) -> (values, full vectors or None, bounds)
         self.solves = Counter()  # (block, speed) -> eigen-solves done (tests count them)
@@ -215,7 +216,7 @@ class Vehicle:
         out = []
         for q, depends in declared or [(np.arange(n), True)]:
             states = np.concatenate([q, q + n])
-            parts = {p: a[np.ix_(states, states)] for p, a in self.powers.items()}
+            parts = {p: a.take(states, 0).take(states, 1) for p, a in self.powers.items()}
             out.append(Block(states, depends, parts))
         return out
 
@@ -316,6 +317,12 @@ class Vehicle:
             & (np.abs(found.values.imag) < 2 * np.pi * HUNTING_MAX_HZ)
         )
         return float(found.damping_ratios[keep].min()) if keep.any() else 1.0
+
+
+@lru_cache(maxsize=16)
+def _groups(model):
+    """A model's coordinate masks by body group, built once per model."""
+    return Groups.of(model.meta)
 
 
 def _solve_mass(M, rhs):
