@@ -239,13 +239,16 @@ def _finite(values, speed):
     return values
 
 
-def check_restrained(M, K, names):
+def check_restrained(M, K, names, *, blocks=None):
     """Refuse a stiffness matrix that leaves a displacement pattern unrestrained: it gives a
-    zero eigenvalue at every speed, whose sign rounding decides, and no stability verdict."""
+    zero eigenvalue at every speed, whose sign rounding decides, and no stability verdict.
+    `blocks`: coordinate index arrays that K and M do not couple (the singular values are
+    the blocks' together)."""
     scale = 1.0 / np.sqrt(np.diag(M))
     normalised = K * scale[:, None] * scale[None, :]
-    sigma = np.linalg.svd(normalised, compute_uv=False)
-    if sigma[-1] > SINGULAR_STIFFNESS * sigma[0]:
+    parts = [normalised] if blocks is None else [normalised[np.ix_(b, b)] for b in blocks]
+    sigma = np.concatenate([np.linalg.svd(part, compute_uv=False) for part in parts])
+    if sigma.min() > SINGULAR_STIFFNESS * sigma.max():
         return
     _, sigma, vt = np.linalg.svd(normalised)
     null = vt[sigma <= SINGULAR_STIFFNESS * sigma[0]]

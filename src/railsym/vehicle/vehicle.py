@@ -223,7 +223,8 @@ class Vehicle:
     def check_restrained(self, speed):
         """Refuse a stiffness matrix that leaves a coordinate unrestrained at `speed`."""
         K = sum(speed**p * k for p, k in self.stiffness.items())
-        check_restrained(self.mass, K, list(self.coordinates))
+        coordinates = [block.states[: len(block.states) // 2] for block in self.blocks]
+        check_restrained(self.mass, K, list(self.coordinates), blocks=coordinates)
 
     # -- spectra -------------------------------------------------------------------------
     def block_spectrum(self, k, speed, *, vectors=False):
