@@ -14,7 +14,7 @@ from railsym.linear.modal import modes
 from railsym.linear.sensitivity import Elasticity, _smoothness
 from railsym.linear.stability import critical_speed
 from railsym.units import KMH
-from railsym.vehicle.spectrum import Stability, classified, solve, state_matrix
+from railsym.vehicle.spectrum import Stability, classified, mass_solver, solve, state_matrix
 
 UNDAMPED_VERTICAL = {"primary_vertical_damping": 0, "secondary_vertical_damping": 0}
 
@@ -251,6 +251,17 @@ def test_no_growing_eigenvalue_is_called_neutral(seed):
 def _solved(A):
     out = solve(A)
     return out.values, out.bounds
+
+
+def test_the_mass_solver_solves_diagonal_and_coupled_mass_matrices():
+    """M^-1 X by the factor's triangular solves, or for a diagonal M (every bundled model:
+    coordinates at the bodies' centres of gravity) by its reciprocal pivots."""
+    rng = np.random.default_rng(5)
+    X = rng.normal(size=(5, 12))
+    coupled = rng.normal(size=(5, 5))
+    for M in (np.diag(rng.uniform(1.0, 1e4, 5)), coupled @ coupled.T + 5 * np.eye(5)):
+        expected = np.linalg.solve(M, X)
+        assert np.allclose(mass_solver(M)(X), expected, rtol=1e-13, atol=0)
 
 
 def test_solved_vectors_are_the_unbalanced_matrixs_where_balancing_permutes_and_scales():

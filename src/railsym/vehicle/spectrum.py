@@ -281,8 +281,8 @@ def state_matrix(M, C, K, *, names=None):
 
 
 def mass_solver(M, *, names=None):
-    """X -> M^-1 X from one Cholesky factor of M, once M is checked positive definite and
-    well conditioned; X is refused where it has non-finite entries."""
+    """X -> M^-1 X from one Cholesky factor of M (a diagonal one scales), once M is checked
+    positive definite and well conditioned; X is refused where it has non-finite entries."""
     n = M.shape[-1]
     names = names or [f"coordinate {i}" for i in range(n)]
     if not np.all(np.isfinite(M)):
@@ -303,10 +303,16 @@ def mass_solver(M, *, names=None):
             f"of {names[bad]}"
         )
 
+    reciprocal = None
+    if np.count_nonzero(M) == np.count_nonzero(np.diag(M)):  # coordinates at the c.g.s
+        # the two triangular solves with a diagonal factor, as OpenBLAS's do them (times
+        # the pivot's reciprocal, twice): the same bits without the n^2 work per column
+        reciprocal = (1.0 / np.diag(factor))[:, None]
+
     def solve(X):
         if not np.all(np.isfinite(X)):
             raise AnalysisError(NON_FINITE)
-        return _cho_solve(factor, X)
+        return _cho_solve(factor, X) if reciprocal is None else X * reciprocal * reciprocal
 
     return solve
 
