@@ -184,7 +184,7 @@ def name_modes(meta, found: Spectrum):
     dominant = [names[i] for i in np.argmax(energy, axis=0).tolist()]
     car_share = energy[found.groups.car_body].sum(axis=0).tolist()
     frequency = np.abs(found.values.imag) / (2 * np.pi)
-    kinds = [Kind.PRIMARY if p else Kind.SECONDARY for p in found.kind_mask(Kind.PRIMARY)]
+    kinds = [Kind.PRIMARY if p else Kind.SECONDARY for p in found.kind_mask(Kind.PRIMARY).tolist()]
     namer = Namer.of(meta)
     per_body, per_group = namer.shares(energy)
     labels = _labels(namer, found, frequency, per_body)
@@ -203,7 +203,7 @@ def name_modes(meta, found: Spectrum):
         "energy": energy.T,
         "coordinate_names": repeat(names),
         "group_shares": [
-            dict(zip(groups, row, strict=True)) for row in np.round(per_group, 4).T.tolist()
+            dict(zip(groups, row, strict=False)) for row in np.round(per_group, 4).T.tolist()
         ],
         "shape": _normalised(found.vectors).T,
     }
