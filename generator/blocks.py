@@ -342,7 +342,10 @@ class CoilSpring:
         # |axis| - L0 written as L0 (sqrt(1 + e) - 1), e = |axis|^2 / L0^2 - 1, so that the
         # rest length stays L0 (a length is positive: sqrt(L0^2) is L0, not |L0|)
         length = sp.sqrt(sp.expand((rest.T * rest)[0])).replace(sp.Abs, lambda a: a)
-        stretch = sp.expand((axis.T * axis)[0]) / length**2 - 1
+        # |axis|^2 to second order only with JET kinematics (from its components' jets): the
+        # stretch vanishes at rest, so its higher orders never reach the second-order
+        # deflection, and expanding them to fourth order was most of the derivation's time
+        stretch = sp.expand(kin.second_order((axis.T * axis)[0])) / length**2 - 1
         return kin.second_order(length * (sp.sqrt(1 + stretch) - 1))
 
     def load_convention(self):

@@ -273,12 +273,32 @@ class BodyKinematics:
     def rate(self, expr, bodies):
         """d/dt of an expression of the coordinates of several bodies and of the curve
         inputs."""
+        if self.trig is not EXACT and not hasattr(expr, "shape"):
+            return self._jet_rate(expr, bodies)
         zero = sp.zeros(*expr.shape) if hasattr(expr, "shape") else sp.Integer(0)
         out = sum((self.time_derivative(expr, b) for b in bodies if b.dofs), zero)
         for s in self.frame_symbols(expr):
             if s in self._frame_rate_symbols:
                 out += sp.diff(expr, s) * self._frame_rate_symbols[s]
         return out
+
+    def _jet_rate(self, expr, bodies):
+        """d/dt of a scalar from its second-order jet, instead of differentiating each of its
+        terms: exact for the second-order polynomials JET kinematics build, and all that a
+        second-order energy of the rate needs (the rate vanishes at rest)."""
+        from .jets import jet
+
+        variables = self.small(expr)
+        rates = {c.q: c.qd for b in bodies if b.dofs for c in self.body_coordinates(b)}
+        rates |= {s: r for s, r in self._frame_rate_symbols.items() if s in variables}
+        found = jet(expr, variables)
+        slope = {i: [g] for i, g in found.grad.items()}  # d expr / d variable i, to 1st order
+        for (i, j), h in found.hess.items():
+            slope.setdefault(i, []).append((2 * h if i == j else h) * variables[j])
+            if i != j:
+                slope.setdefault(j, []).append(h * variables[i])
+        moving = [(i, parts) for i, parts in slope.items() if variables[i] in rates]
+        return sp.Add(*(sp.Add(*parts) * rates[variables[i]] for i, parts in moving))
 
     def coordinates_in(self, expr):
         """The coordinates whose displacement or rate `expr` depends on, in global order."""
@@ -309,10 +329,12 @@ class BodyKinematics:
 
         variables = self.small(expr)
         found = jet(expr, variables)
-        out = found.value + sum((g * variables[i] for i, g in found.grad.items()), 0)
-        for (i, j), h in found.hess.items():
-            out += (h / 2 if i == j else h) * variables[i] * variables[j]
-        return sp.expand(out)
+        terms = [found.value] + [g * variables[i] for i, g in found.grad.items()]
+        terms += [
+            (h / 2 if i == j else h) * variables[i] * variables[j]
+            for (i, j), h in found.hess.items()
+        ]
+        return sp.expand(sp.Add(*terms))  # one sum (adding term by term re-sorts every time)
 
     def time_derivative(self, expr, body):
         """d/dt of an expression of `body`'s coordinates (chain rule over its DoFs)."""
