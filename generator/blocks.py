@@ -236,6 +236,10 @@ class SpringDamper:
             return relative[AXES[self.direction]]
         return (kin.rotation(self.body_a)[:, AXES[self.direction]].T * relative)[0]
 
+    def first_order_deflection(self, kin):
+        """The deflection to first order (all the statics needs): here the whole of it."""
+        return self.deflection(kin)
+
     def load_deflection(self, kin):
         """The deflection the static load works along: measured on `body_b` where the load
         enters it, the upper pin of the swing link it passes through (same vertical line,
@@ -322,6 +326,16 @@ class CoilSpring:
 
     def deflection(self, kin):
         return kin.cached(("deflection", self.name), lambda: self._length_change(kin, ()))
+
+    def first_order_deflection(self, kin):
+        """The deflection to first order, rest . axis / L (all the statics needs), without
+        the second-order length change."""
+        axis = kin.point(self.body_a, self.top) - kin.point(
+            self.body_b, self.bottom, frame_of=self.body_a
+        )
+        rest = sp.Matrix(self.top) - sp.Matrix(self.bottom)
+        length = sp.sqrt(sp.expand((rest.T * rest)[0])).replace(sp.Abs, lambda a: a)
+        return kin.first_order((rest.T * axis)[0]) / length
 
     def load_deflection(self, kin):
         """The deflection the static load works along: the length change without the

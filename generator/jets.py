@@ -67,9 +67,7 @@ def jet(expr, variables) -> Jet:
             for arg in e.args:
                 out = out + walk(arg)
         elif e.is_Mul:
-            out = Jet(sp.Integer(1))
-            for arg in e.args:
-                out = out * walk(arg)
+            out = _monomial(e, position) or _product(e.args, walk)
         elif e.is_Pow and e.exp.is_Integer and e.exp >= 0:
             base, out = walk(e.base), Jet(sp.Integer(1))
             for _ in range(int(e.exp)):
@@ -84,6 +82,37 @@ def jet(expr, variables) -> Jet:
         return out
 
     return walk(sp.sympify(expr))
+
+
+def _product(factors, walk):
+    out = Jet(sp.Integer(1))
+    for factor in factors:
+        out = out * walk(factor)
+    return out
+
+
+def _monomial(e, position):
+    """The jet of a product of a coefficient and powers of the variables (a term of the
+    polynomials the kinematics build), read off its degree instead of multiplied out; None
+    for any other product."""
+    coefficient, found = [], []
+    for arg in e.args:
+        base, exp = arg.as_base_exp() if arg.is_Pow else (arg, sp.Integer(1))
+        if base in position and exp.is_Integer and exp > 0:
+            found += [position[base]] * int(exp)
+        elif arg.free_symbols & position.keys():
+            return None
+        else:
+            coefficient.append(arg)
+    c = sp.Mul(*coefficient)
+    if not found:
+        return None
+    if len(found) == 1:
+        return Jet(ZERO, {found[0]: c})
+    if len(found) == 2:
+        i, j = sorted(found)
+        return Jet(ZERO, {}, {(i, j): 2 * c if i == j else c})
+    return Jet()  # third order and above: nothing at second order
 
 
 def hessian(expr, variables):

@@ -65,8 +65,12 @@ def solve_preloads(model, kin):
         load = _gradient(body.mass * model.gravity * kin.centre(body)[2], coords)
         for e in elements:
             if e.body_b is body and e.name in force:
-                load += force[e.name] * _gradient(e.deflection(kin), coords)
-        below = [(e, _gradient(e.deflection(kin), coords)) for e in elements if e.body_a is body]
+                load += force[e.name] * _gradient(e.first_order_deflection(kin), coords)
+        below = [
+            (e, _gradient(e.first_order_deflection(kin), coords))
+            for e in elements
+            if e.body_a is body
+        ]
         below = [(e, g) for e, g in below if g[0] != 0]  # vertical: it carries weight
         if not below:
             continue  # carried by the wheel-rail contacts (checked in derive)
@@ -89,7 +93,9 @@ def residuals(model, kin, force):
     coords = [c.q for by in model.bodies for c in kin.body_coordinates(by)]
     total = sum((b.mass * model.gravity * kin.centre(b)[2] for b in model.bodies), sp.Integer(0))
     elements = {e.name: e for e in model.elements}
-    total += sum((f * elements[n].deflection(kin) for n, f in force.items()), sp.Integer(0))
+    total += sum(
+        (f * elements[n].first_order_deflection(kin) for n, f in force.items()), sp.Integer(0)
+    )
     total -= sum(
         (c.wheel_load * c.height(kin) for c in model.contacts if c.wheel_load is not None),
         sp.Integer(0),
