@@ -208,8 +208,9 @@ def name_modes(meta, found: Spectrum):
         "shape": _normalised(found.vectors).T,
     }
     made = [_mode(fields) for fields in zip(*columns.values(), strict=False)]
-    keys = [(round(f, 9), lam.real, -lam.imag) for f, lam in zip(hz, values, strict=True)]
-    return tuple(made[k] for k in sorted(range(len(made)), key=keys.__getitem__))
+    # by frequency (Python's round: a pair's frequencies tie), then real part, Im > 0 first
+    order = np.lexsort((-found.values.imag, found.values.real, [round(f, 9) for f in hz]))
+    return tuple(made[k] for k in order.tolist())
 
 
 _MODE_FIELDS = tuple(f.name for f in fields(Mode))
