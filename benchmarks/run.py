@@ -114,7 +114,7 @@ def main():
             "same energies, no dissipation or creep)",
             cold,
             baseline,
-            "<= 20 s",
+            "<= 10 s",
         )
         warm = run([sys.executable, "-m", "generator", "--out", tmp, "icf37"])
         row("make generate, nothing changed", warm, False, "<= 1 s")
