@@ -5,6 +5,7 @@ import json
 
 import numpy as np
 import pytest
+import scipy.linalg
 from conftest import PAPER_FIT, load, random_parameters, run, vehicle
 
 import railsym
@@ -13,7 +14,7 @@ from railsym.linear.modal import modes
 from railsym.linear.sensitivity import Elasticity, _smoothness
 from railsym.linear.stability import critical_speed
 from railsym.units import KMH
-from railsym.vehicle.spectrum import Stability, classified, solve, state_matrix
+from railsym.vehicle.spectrum import Stability, classified, mass_solver, solve, state_matrix
 
 UNDAMPED_VERTICAL = {"primary_vertical_damping": 0, "secondary_vertical_damping": 0}
 
@@ -250,6 +251,32 @@ def test_no_growing_eigenvalue_is_called_neutral(seed):
 def _solved(A):
     out = solve(A)
     return out.values, out.bounds
+
+
+def test_the_mass_solver_solves_diagonal_and_coupled_mass_matrices():
+    """M^-1 X by the factor's triangular solves, or for a diagonal M (every bundled model:
+    coordinates at the bodies' centres of gravity) by its reciprocal pivots."""
+    rng = np.random.default_rng(5)
+    X = rng.normal(size=(5, 12))
+    coupled = rng.normal(size=(5, 5))
+    for M in (np.diag(rng.uniform(1.0, 1e4, 5)), coupled @ coupled.T + 5 * np.eye(5)):
+        expected = np.linalg.solve(M, X)
+        assert np.allclose(mass_solver(M)(X), expected, rtol=1e-13, atol=0)
+
+
+def test_solved_vectors_are_the_unbalanced_matrixs_where_balancing_permutes_and_scales():
+    """The solver works on the balanced matrix B = T^-1 A T; the vectors it returns are A's
+    (T applied as the permutation and scaling it is). A row and a column with only their
+    diagonal entry are permuted aside; a big entry is scaled."""
+    rng = np.random.default_rng(3)
+    A = rng.normal(size=(6, 6))
+    A[3, :], A[3, 3] = 0.0, 2.0
+    A[:, 1], A[1, 1] = 0.0, -1.0
+    A[0, 4] = 1e6
+    found = solve(A, vectors=True)
+    assert (scipy.linalg.matrix_balance(A, separate=True)[1][1] != np.arange(6)).any()
+    x = found.vectors
+    assert np.abs(A @ x - x * found.values).max() <= 1e-9 * np.abs(A).max()
 
 
 def test_hunting_kinds_agree_with_the_verdict_at_the_range_start(capsys):

@@ -9,7 +9,8 @@ Im >= 0. Whether it is stable, unstable or undamped is the spectrum's verdict.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
+from itertools import repeat
 
 import numpy as np
 
@@ -178,39 +179,50 @@ def name_modes(meta, found: Spectrum):
     """Mode objects of every eigenvalue of a spectrum computed with eigenvectors, each named
     by railsym.naming and unique among the modes at this speed (a conjugate pair shares
     its name)."""
-    coords = meta.coordinates
     energy = found.shares
-    top = np.argmax(energy, axis=0)
-    car_share = energy[found.groups.car_body].sum(axis=0)
+    names = tuple(c.name for c in meta.coordinates)
+    dominant = [names[i] for i in np.argmax(energy, axis=0).tolist()]
+    car_share = energy[found.groups.car_body].sum(axis=0).tolist()
     frequency = np.abs(found.values.imag) / (2 * np.pi)
-    names = tuple(c.name for c in coords)
-    primary = found.kind_mask(Kind.PRIMARY)
-    namer = Namer(meta)
+    kinds = [Kind.PRIMARY if p else Kind.SECONDARY for p in found.kind_mask(Kind.PRIMARY).tolist()]
+    namer = Namer.of(meta)
     per_body, per_group = namer.shares(energy)
     labels = _labels(namer, found, frequency, per_body)
     groups = [str(g) for g in namer.groups]
-    group_shares = np.round(per_group, 4).T.tolist()
-    shapes = _normalised(found.vectors)
-    out = [
-        Mode(
-            lam,
-            float(frequency[k]),
-            float(found.damping_ratios[k]),
-            labels[k],
-            names[top[k]],
-            float(car_share[k]),
-            stability=found.stability(k),
-            oscillatory=bool(found.oscillatory[k]),
-            kind=Kind.PRIMARY if primary[k] else Kind.SECONDARY,
-            energy=energy[:, k],
-            coordinate_names=names,
-            group_shares=dict(zip(groups, group_shares[k], strict=True)),
-            shape=shapes[:, k],
-        )
-        for k, lam in enumerate(found.values.tolist())
-    ]
-    out.sort(key=lambda m: (round(m.frequency_hz, 9), m.eigenvalue.real, -m.eigenvalue.imag))
-    return tuple(out)
+    values, hz = found.values.tolist(), frequency.tolist()
+    columns = {  # Mode's fields in its order, one entry per eigenvalue
+        "eigenvalue": values,
+        "frequency_hz": hz,
+        "damping_ratio": found.damping_ratios.tolist(),
+        "name": labels,
+        "coordinate": dominant,
+        "car_body_share": car_share,
+        "stability": found.verdicts,
+        "oscillatory": found.oscillatory.tolist(),
+        "kind": kinds,
+        "energy": energy.T,
+        "coordinate_names": repeat(names),
+        "group_shares": [
+            dict(zip(groups, row, strict=False)) for row in np.round(per_group, 4).T.tolist()
+        ],
+        "shape": _normalised(found.vectors).T,
+    }
+    made = [_mode(fields) for fields in zip(*columns.values(), strict=False)]
+    # by frequency (Python's round: a pair's frequencies tie), then real part, Im > 0 first
+    order = np.lexsort((-found.values.imag, found.values.real, [round(f, 9) for f in hz]))
+    return tuple(made[k] for k in order.tolist())
+
+
+_MODE_FIELDS = tuple(f.name for f in fields(Mode))
+
+
+def _mode(values):
+    """A Mode from the values of all its fields in order, set as the frozen dataclass's
+    __init__ would set them but without its object.__setattr__ per field (the cost of
+    naming 74 modes would otherwise rival the eigen-solve's)."""
+    mode = object.__new__(Mode)
+    mode.__dict__.update(zip(_MODE_FIELDS, values, strict=True))
+    return mode
 
 
 def _normalised(vectors):
@@ -222,7 +234,7 @@ def _normalised(vectors):
 def mode_labels(meta, found: Spectrum):
     """The name of each eigenvalue of `found` (in its order), as `analyse` names it: the
     root locus names its points with this, so that a branch agrees with `modes`."""
-    namer = Namer(meta)
+    namer = Namer.of(meta)
     per_body, _ = namer.shares(found.shares)
     return _labels(namer, found, np.abs(found.values.imag) / (2 * np.pi), per_body)
 
@@ -233,9 +245,11 @@ def _labels(namer, found, frequency, per_body):
     values = found.values
     lower = found.oscillatory & (values.imag < 0)
     representatives = np.flatnonzero(~lower)
-    raw = [
-        namer.name(found.vectors[:, k], found.shares[:, k], per_body[:, k]) for k in representatives
-    ]
+    raw = namer.names(
+        found.vectors[:, representatives],
+        found.shares[:, representatives],
+        per_body[:, representatives],
+    )
     named = np.empty(len(values), dtype=object)
     named[representatives] = unique(raw, frequency[representatives].tolist())
     others = np.flatnonzero(lower)

@@ -63,19 +63,33 @@ def solve(A, *, vectors=False, speed=None) -> Solved:
             "zeros in denominators (a radius, a mass)"
         )
     try:
+        balanced, lo, hi, scaling, _ = scipy.linalg.lapack.dgebal(A, scale=1, permute=1)
+        unit = SAFETY * np.finfo(float).eps * float(np.linalg.norm(balanced, 1))
         if not vectors:
-            balanced = scipy.linalg.lapack.dgebal(A, scale=1, permute=1)[0]
-            unit = SAFETY * np.finfo(float).eps * float(np.linalg.norm(balanced, 1))
             values = scipy.linalg.eigvals(balanced, check_finite=False)
             if not np.any(np.abs(values.real) <= SUSPECT * unit):
                 return Solved(values, np.full(len(values), unit))
-        balanced, transform = scipy.linalg.matrix_balance(A, permute=True, scale=True)
-        unit = SAFETY * np.finfo(float).eps * float(np.linalg.norm(balanced, 1))
-        values, right = scipy.linalg.eig(balanced, check_finite=False)
+        values, right = np.linalg.eig(balanced)
+        values, right = values.astype(complex, copy=False), right.astype(complex, copy=False)
         conditioning = _conditioning(balanced, right)
     except (np.linalg.LinAlgError, ValueError) as exc:
         raise AnalysisError(f"eigen-solver failed{where}: {exc}") from None
-    return Solved(values, unit / conditioning, transform @ right if vectors else None)
+    if not vectors:
+        return Solved(values, unit / conditioning)
+    if lo == 0 and hi == len(A) - 1:  # B = T^-1 A T with T = diag(scaling): A's vectors
+        return Solved(values, unit / conditioning, scaling[:, None] * right)
+    return Solved(values, unit / conditioning, _unpermuted(A, right))
+
+
+def _unpermuted(A, right):
+    """A's eigenvectors from those of its balanced matrix B = T^-1 A T where the balancing
+    also permuted (scipy's bookkeeping of LAPACK's): T = diag(scaling)[inverse]."""
+    _, (scaling, permutation) = scipy.linalg.matrix_balance(
+        A, permute=True, scale=True, separate=True
+    )
+    inverse = np.empty_like(permutation)
+    inverse[permutation] = np.arange(len(permutation))
+    return scaling[inverse, None] * right[inverse]
 
 
 def _conditioning(balanced, right):
@@ -122,11 +136,14 @@ class Groups:
     def of(cls, meta):
         groups = {b.name: b.group for b in meta.bodies}
         coords = meta.coordinates
-        return cls(
+        masks = (
             np.array([groups[c.body] is Group.CAR_BODY for c in coords]),
             np.array([groups[c.body] in (Group.BOGIE_FRAME, Group.WHEELSET) for c in coords]),
             np.array([c.dof in ("y", "roll", "yaw") for c in coords]),
         )
+        for mask in masks:  # shared by every vehicle of the model
+            mask.flags.writeable = False
+        return cls(*masks)
 
 
 def energy_shares(mass_diagonal, q_vectors):
@@ -169,10 +186,13 @@ class Spectrum:
         magnitude = np.maximum(np.abs(self.values), 1e-300)
         return np.where(self.neutral, 0.0, -self.values.real / magnitude)
 
-    def stability(self, k) -> Stability:
-        if self.unstable[k]:
-            return Stability.UNSTABLE
-        return Stability.UNDAMPED if self.neutral[k] else Stability.STABLE
+    @cached_property
+    def verdicts(self):
+        """The Stability of each eigenvalue, in order."""
+        return [
+            Stability.UNSTABLE if up else Stability.UNDAMPED if flat else Stability.STABLE
+            for up, flat in zip(self.unstable.tolist(), self.neutral.tolist(), strict=True)
+        ]
 
     def growth(self, mask=None) -> float:
         """Largest real part that is not rounding (neutral modes count as just stable):
@@ -219,13 +239,16 @@ def _finite(values, speed):
     return values
 
 
-def check_restrained(M, K, names):
+def check_restrained(M, K, names, *, blocks=None):
     """Refuse a stiffness matrix that leaves a displacement pattern unrestrained: it gives a
-    zero eigenvalue at every speed, whose sign rounding decides, and no stability verdict."""
+    zero eigenvalue at every speed, whose sign rounding decides, and no stability verdict.
+    `blocks`: coordinate index arrays that K and M do not couple (the singular values are
+    the blocks' together)."""
     scale = 1.0 / np.sqrt(np.diag(M))
     normalised = K * scale[:, None] * scale[None, :]
-    sigma = np.linalg.svd(normalised, compute_uv=False)
-    if sigma[-1] > SINGULAR_STIFFNESS * sigma[0]:
+    parts = [normalised] if blocks is None else [normalised[np.ix_(b, b)] for b in blocks]
+    sigma = np.concatenate([np.linalg.svd(part, compute_uv=False) for part in parts])
+    if sigma.min() > SINGULAR_STIFFNESS * sigma.max():
         return
     _, sigma, vt = np.linalg.svd(normalised)
     null = vt[sigma <= SINGULAR_STIFFNESS * sigma[0]]
@@ -258,8 +281,8 @@ def state_matrix(M, C, K, *, names=None):
 
 
 def mass_solver(M, *, names=None):
-    """X -> M^-1 X from one Cholesky factor of M, once M is checked positive definite and
-    well conditioned; X is refused where it has non-finite entries."""
+    """X -> M^-1 X from one Cholesky factor of M (a diagonal one scales), once M is checked
+    positive definite and well conditioned; X is refused where it has non-finite entries."""
     n = M.shape[-1]
     names = names or [f"coordinate {i}" for i in range(n)]
     if not np.all(np.isfinite(M)):
@@ -280,10 +303,16 @@ def mass_solver(M, *, names=None):
             f"of {names[bad]}"
         )
 
+    reciprocal = None
+    if np.count_nonzero(M) == np.count_nonzero(np.diag(M)):  # coordinates at the c.g.s
+        # the two triangular solves with a diagonal factor, as OpenBLAS's do them (times
+        # the pivot's reciprocal, twice): the same bits without the n^2 work per column
+        reciprocal = (1.0 / np.diag(factor))[:, None]
+
     def solve(X):
         if not np.all(np.isfinite(X)):
             raise AnalysisError(NON_FINITE)
-        return _cho_solve(factor, X)
+        return _cho_solve(factor, X) if reciprocal is None else X * reciprocal * reciprocal
 
     return solve
 
@@ -295,7 +324,10 @@ NON_FINITE = (
 
 
 def _cho_solve(factor, rhs):
-    from scipy.linalg import solve_triangular
-
-    y = solve_triangular(factor, rhs, lower=True)
-    return solve_triangular(factor.T, y, lower=False)
+    """M^-1 rhs from M's lower Cholesky factor L (C order, so its transpose is L^T in
+    LAPACK's column order): L y = rhs, then L^T x = y, by LAPACK without scipy's checks
+    (the factor's pivots are checked positive, rhs finite)."""
+    upper = factor.T
+    y, _ = scipy.linalg.lapack.dtrtrs(upper, rhs, lower=0, trans=1)
+    x, _ = scipy.linalg.lapack.dtrtrs(upper, y, lower=0, trans=0)
+    return x

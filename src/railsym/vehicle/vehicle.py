@@ -17,6 +17,7 @@ from __future__ import annotations
 
 from collections import Counter, OrderedDict
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -51,7 +52,7 @@ class Vehicle:
         self.vector = model.vector(self.params)
         self.terms = model.coefficient_terms(self.vector)
         self._stamp()
-        self.groups = Groups.of(model.meta)
+        self.groups = _groups(model)
         self.blocks = self._split(model.meta.blocks or ())
         self._cache = OrderedDict()  # (block, speed) -> (values, full vectors or None, bounds)
         self.solves = Counter()  # (block, speed) -> eigen-solves done (tests count them)
@@ -187,25 +188,26 @@ class Vehicle:
 
     # -- the speed structure -------------------------------------------------------------
     def _stamp(self):
-        """A(V) = sum_p V^p A_p: -M^-1 K_p and -M^-1 C_p stamped into the lower blocks."""
+        """A(V) = sum_p V^p A_p: -M^-1 K_p and -M^-1 C_p stamped into the lower blocks, every
+        term solved against one factor of M in one call."""
         terms, names = self.terms, list(self.coordinates)
         kinds = [t.matrix for t in self.model.terms]
         M = terms[[k for k, t in enumerate(kinds) if t == "M"]].sum(axis=0)
         n = M.shape[0]
         self.mass, self.mass_diagonal, self.n = M, np.diag(M).copy(), n
-        solve = mass_solver(M, names=names)  # one factor of M for every term
-        self.powers = {0: np.block([[np.zeros((n, n)), np.eye(n)], [np.zeros((n, 2 * n))]])}
+        solve = mass_solver(M, names=names)
+        others = [k for k, t in enumerate(kinds) if t != "M"]
+        solved = -solve(np.concatenate([terms[k] for k in others], axis=1)) if others else None
+        self.powers = {0: np.eye(2 * n, k=n)}  # dq/dt = q'
         self.stiffness = {}
-        for k, term in enumerate(self.model.terms):
-            if term.matrix == "M":
-                continue
-            block = np.zeros((2 * n, 2 * n))
+        for j, k in enumerate(others):
+            term = self.model.terms[k]
+            block = self.powers.setdefault(term.power, np.zeros((2 * n, 2 * n)))
             if term.matrix == "K":
-                block[n:, :n] = -solve(terms[k])
+                block[n:, :n] += solved[:, j * n : (j + 1) * n]
                 self.stiffness[term.power] = self.stiffness.get(term.power, 0.0) + terms[k]
             else:
-                block[n:, n:] = -solve(terms[k])
-            self.powers[term.power] = self.powers.get(term.power, 0.0) + block
+                block[n:, n:] += solved[:, j * n : (j + 1) * n]
 
     def _split(self, blocks):
         """The generator's decoupled blocks (the whole model when it declares none)."""
@@ -214,14 +216,15 @@ class Vehicle:
         out = []
         for q, depends in declared or [(np.arange(n), True)]:
             states = np.concatenate([q, q + n])
-            parts = {p: a[np.ix_(states, states)] for p, a in self.powers.items()}
+            parts = {p: a.take(states, 0).take(states, 1) for p, a in self.powers.items()}
             out.append(Block(states, depends, parts))
         return out
 
     def check_restrained(self, speed):
         """Refuse a stiffness matrix that leaves a coordinate unrestrained at `speed`."""
         K = sum(speed**p * k for p, k in self.stiffness.items())
-        check_restrained(self.mass, K, list(self.coordinates))
+        coordinates = [block.states[: len(block.states) // 2] for block in self.blocks]
+        check_restrained(self.mass, K, list(self.coordinates), blocks=coordinates)
 
     # -- spectra -------------------------------------------------------------------------
     def block_spectrum(self, k, speed, *, vectors=False):
@@ -315,6 +318,12 @@ class Vehicle:
             & (np.abs(found.values.imag) < 2 * np.pi * HUNTING_MAX_HZ)
         )
         return float(found.damping_ratios[keep].min()) if keep.any() else 1.0
+
+
+@lru_cache(maxsize=16)
+def _groups(model):
+    """A model's coordinate masks by body group, built once per model."""
+    return Groups.of(model.meta)
 
 
 def _solve_mass(M, rhs):
