@@ -32,7 +32,7 @@ test-fast: $(STAMP)
 # (CI runs it after make test: the two paths must give the same answers).
 NONLINEAR_TESTS := $(wildcard tests/test_nonlinear*.py tests/test_bifurcation.py \
 	tests/test_simulate_cli.py tests/test_lyapunov.py tests/test_en14363.py \
-	tests/test_creep_laws.py tests/test_hunting_report.py)
+	tests/test_creep_laws.py tests/test_hunting_report.py tests/test_two_point.py)
 test-numpy: $(STAMP)
 	CC=/nonexistent $(PY) -m pytest -p no:warnings $(NONLINEAR_TESTS)
 
