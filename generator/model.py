@@ -56,7 +56,17 @@ class Model:
         return d.sym
 
     def body(
-        self, name, label, group, mass, inertia, position, dofs, spin_radius=None, *, outline=None
+        self,
+        name,
+        label,
+        group,
+        *,
+        mass,
+        inertia,
+        position,
+        dofs,
+        spin_radius=None,
+        outline=None,
     ):
         b = RigidBody(
             name,
@@ -74,11 +84,13 @@ class Model:
         self.bodies.append(b)
         return b
 
+    # An element's name and the two bodies it joins are positional; the rest by keyword.
     def spring_damper(
         self,
         name,
         body_a,
         body_b,
+        *,
         at,
         direction,
         stiffness=None,
@@ -100,7 +112,7 @@ class Model:
             )
         )
 
-    def torsion(self, name, body_a, body_b, dof, stiffness=None, damping=None, stage=""):
+    def torsion(self, name, body_a, body_b, *, dof, stiffness=None, damping=None, stage=""):
         return self._add(Torsion(name, body_a, body_b, dof, stiffness, damping, stage))
 
     def coil_spring(
@@ -108,12 +120,12 @@ class Model:
         name,
         body_a,
         body_b,
+        *,
         top,
         bottom,
         stiffness=None,
         damping=None,
         stage="",
-        *,
         under_load=(),
     ):
         return self._add(
@@ -130,7 +142,7 @@ class Model:
             )
         )
 
-    def swing_link(self, name, body_a, body_b, upper, length, in_series_with, stage=""):
+    def swing_link(self, name, body_a, body_b, *, upper, length, in_series_with, stage=""):
         return self._add(
             SwingLink(name, body_a, body_b, tuple(upper), length, in_series_with, stage)
         )

@@ -51,12 +51,26 @@ def body_on_two_springs(m, g):
     P = m.parameter
     mass, inertia = P("mass", "kg", "", "mass"), P("roll_inertia", "kg*m^2", "", "inertia")
     k, b, h = P("k", "N/m", "", "stiffness"), P("b", "m", "", "length"), P("h", "m", "", "height")
-    body = m.body("body", "body", "car_body", mass, (inertia, 1, 1), (0, 0, h), ("y", "z", "roll"))
+    body = m.body(
+        "body",
+        "body",
+        "car_body",
+        mass=mass,
+        inertia=(inertia, 1, 1),
+        position=(0, 0, h),
+        dofs=("y", "z", "roll"),
+    )
     for s, side in ((1, "left"), (-1, "right")):
         m.spring_damper(
-            f"{side}_spring", body, GROUND, (0, s * b, 0), "z", stiffness=k, line_of_action="ground"
+            f"{side}_spring",
+            body,
+            GROUND,
+            at=(0, s * b, 0),
+            direction="z",
+            stiffness=k,
+            line_of_action="ground",
         )
-    m.spring_damper("lateral", body, GROUND, (0, 0, 0), "y", stiffness=k / 10)
+    m.spring_damper("lateral", body, GROUND, at=(0, 0, 0), direction="y", stiffness=k / 10)
 
 
 def test_dead_load_roll_stiffness_is_2kb2_minus_wh():
@@ -114,11 +128,13 @@ def hanging_mass(m, g):
         P("k", "N/m", "", "stiffness"),
         P("L", "m", "", "length"),
     )
-    body = m.body("mass", "mass", "bolster", mass, (1, 1, 1), (0, 0, 0), ("y", "z"))
-    spring = m.spring_damper(
-        "spring", body, GROUND, (0, 0, 0), "z", stiffness=k, line_of_action="ground"
+    body = m.body(
+        "mass", "mass", "bolster", mass=mass, inertia=(1, 1, 1), position=(0, 0, 0), dofs=("y", "z")
     )
-    m.swing_link("link", GROUND, body, (0, 0, L), L, spring)
+    spring = m.spring_damper(
+        "spring", body, GROUND, at=(0, 0, 0), direction="z", stiffness=k, line_of_action="ground"
+    )
+    m.swing_link("link", GROUND, body, upper=(0, 0, L), length=L, in_series_with=spring)
 
 
 def test_pendulum_lateral_stiffness_is_w_over_l():
@@ -163,27 +179,27 @@ def frame_on_links(m, g):
         "frame",
         "frame",
         "bogie_frame",
-        s["frame_mass"],
-        (1900, 1, 1),
-        (0, 0, s["frame_h"]),
-        ("y", "z", "roll"),
+        mass=s["frame_mass"],
+        inertia=(1900, 1, 1),
+        position=(0, 0, s["frame_h"]),
+        dofs=("y", "z", "roll"),
     )
     bolster = m.body(
         "bolster",
         "bolster",
         "bolster",
-        s["bolster_mass"],
-        (500, 1, 1),
-        (0, 0, s["bolster_h"]),
-        ("y", "z", "roll"),
+        mass=s["bolster_mass"],
+        inertia=(500, 1, 1),
+        position=(0, 0, s["bolster_h"]),
+        dofs=("y", "z", "roll"),
     )
     for side in (1, -1):
         m.spring_damper(
             f"primary_{side}",
             frame,
             GROUND,
-            (0, side * s["primary_b"], 0),
-            "z",
+            at=(0, side * s["primary_b"], 0),
+            direction="z",
             stiffness=s["primary_k"],
             line_of_action="ground",
         )
@@ -192,13 +208,15 @@ def frame_on_links(m, g):
             f"secondary_{side}",
             bolster,
             frame,
-            seat,
-            "z",
+            at=seat,
+            direction="z",
             stiffness=s["secondary_k"],
             line_of_action="ground",
         )
         pin = (0, seat[1], s["seat_h"] + s["link_L"] / 2)
-        m.swing_link(f"link_{side}", frame, bolster, pin, s["link_L"], spring)
+        m.swing_link(
+            f"link_{side}", frame, bolster, upper=pin, length=s["link_L"], in_series_with=spring
+        )
 
 
 def test_load_through_a_link_enters_the_frame_at_the_pin():
@@ -246,9 +264,23 @@ def coil_spring_body(under_load):
         mass, k = P("mass", "kg", "", "mass"), P("k", "N/m", "", "stiffness")
         L, h = P("L", "m", "", "length"), P("h", "m", "", "height")
         body = m.body(
-            "body", "body", "bogie_frame", mass, (1, 1, 1), (0, 0, h), ("y", "z", "roll", "pitch")
+            "body",
+            "body",
+            "bogie_frame",
+            mass=mass,
+            inertia=(1, 1, 1),
+            position=(0, 0, h),
+            dofs=("y", "z", "roll", "pitch"),
         )
-        m.coil_spring("spring", body, GROUND, (0, 0, L), (0, 0, 0), k, under_load=under_load)
+        m.coil_spring(
+            "spring",
+            body,
+            GROUND,
+            top=(0, 0, L),
+            bottom=(0, 0, 0),
+            stiffness=k,
+            under_load=under_load,
+        )
 
     return build
 
@@ -282,11 +314,15 @@ def test_coil_spring_under_load_has_no_preload_term_in_that_direction():
     ("declare", "message"),
     [
         (
-            lambda m, a, b: m.coil_spring("c", a, b, (0, 0, 1), (0, 0, 0), under_load=("z",)),
+            lambda m, a, b: m.coil_spring(
+                "c", a, b, top=(0, 0, 1), bottom=(0, 0, 0), under_load=("z",)
+            ),
             "element c: under_load 'z' must be across the spring",
         ),
         (
-            lambda m, a, b: m.coil_spring("c", a, b, (0, 0, 1), (0, 0, 0), under_load=("q",)),
+            lambda m, a, b: m.coil_spring(
+                "c", a, b, top=(0, 0, 1), bottom=(0, 0, 0), under_load=("q",)
+            ),
             "element c: under_load direction 'q'",
         ),
         (
@@ -294,9 +330,11 @@ def test_coil_spring_under_load_has_no_preload_term_in_that_direction():
                 "link",
                 a,
                 b,
-                (0, 0.1, 1),
-                0.4,
-                m.spring_damper("s", b, a, (0, 0, 0), "z", line_of_action="ground"),
+                upper=(0, 0.1, 1),
+                length=0.4,
+                in_series_with=m.spring_damper(
+                    "s", b, a, at=(0, 0, 0), direction="z", line_of_action="ground"
+                ),
             ),
             "upper pin must lie on the spring's vertical line",
         ),
@@ -305,15 +343,22 @@ def test_coil_spring_under_load_has_no_preload_term_in_that_direction():
                 "link",
                 b,
                 a,
-                (0, 0, 1),
-                0.4,
-                m.spring_damper("s", b, a, (0, 0, 0), "z", line_of_action="ground"),
+                upper=(0, 0, 1),
+                length=0.4,
+                in_series_with=m.spring_damper(
+                    "s", b, a, at=(0, 0, 0), direction="z", line_of_action="ground"
+                ),
             ),
             "the link must hang from the spring's body_b",
         ),
         (
             lambda m, a, b: m.swing_link(
-                "link", a, b, (0, 0, 1), 0.4, m.spring_damper("s", b, a, (0, 0, 0), "z")
+                "link",
+                a,
+                b,
+                upper=(0, 0, 1),
+                length=0.4,
+                in_series_with=m.spring_damper("s", b, a, at=(0, 0, 0), direction="z"),
             ),
             "must be a vertical dead load",
         ),
@@ -321,8 +366,18 @@ def test_coil_spring_under_load_has_no_preload_term_in_that_direction():
 )
 def test_load_declarations_are_checked(declare, message):
     m = Model("test", "test", "", "none")
-    a = m.body("a", "a", "bogie_frame", 1, (1, 1, 1), (0, 0, 1), ("y", "z", "roll"))
-    b = m.body("b", "b", "bolster", 1, (1, 1, 1), (0, 0, 0), ("y", "z", "roll"))
+    a = m.body(
+        "a",
+        "a",
+        "bogie_frame",
+        mass=1,
+        inertia=(1, 1, 1),
+        position=(0, 0, 1),
+        dofs=("y", "z", "roll"),
+    )
+    b = m.body(
+        "b", "b", "bolster", mass=1, inertia=(1, 1, 1), position=(0, 0, 0), dofs=("y", "z", "roll")
+    )
     with pytest.raises(ValueError, match=message):
         declare(m, a, b)
 

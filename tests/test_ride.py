@@ -62,7 +62,9 @@ def dense_transfer(system, f):
 
 def wheel(m, name, x, k, c, mass):
     """A body moving vertically on one wheel whose rail is the irregularity."""
-    body = m.body(name, name, "wheelset", mass, (1, 1, 1), (x, 0, 0.5), ("z",))
+    body = m.body(
+        name, name, "wheelset", mass=mass, inertia=(1, 1, 1), position=(x, 0, 0.5), dofs=("z",)
+    )
     m.wheel_rail_contact(
         f"{name}.left_contact",
         body,
@@ -114,10 +116,20 @@ def two_axle_body():
         P("mb", "kg", "", "mass"),
         P("ib", "kg*m^2", "", "inertia"),
     )
-    body = m.body("body", "body", "car_body", mb, (1, ib, 1), (0, 0, 1.5), ("z", "pitch"))
+    body = m.body(
+        "body",
+        "body",
+        "car_body",
+        mass=mb,
+        inertia=(1, ib, 1),
+        position=(0, 0, 1.5),
+        dofs=("z", "pitch"),
+    )
     for name, x in (("front", a), ("rear", -a)):
         w = wheel(m, name, x, kt, ct, mw)
-        m.spring_damper(f"{name}_spring", body, w, (x, 0, 1.0), "z", ks, cs)
+        m.spring_damper(
+            f"{name}_spring", body, w, at=(x, 0, 1.0), direction="z", stiffness=ks, damping=cs
+        )
     return derive(m)
 
 
@@ -164,14 +176,14 @@ def test_floor_point_kinematics_are_the_generators():
         "body",
         "body",
         "car_body",
-        P("m", "kg", "", "mass"),
-        (1, 1, 1),
-        (0, 0, h),
-        ("y", "z", "roll", "pitch", "yaw"),
+        mass=P("m", "kg", "", "mass"),
+        inertia=(1, 1, 1),
+        position=(0, 0, h),
+        dofs=("y", "z", "roll", "pitch", "yaw"),
     )
     at = (3.0, 0.7, 1.2)
-    m.spring_damper("vertical", body, GROUND, at, "z", stiffness=k)
-    m.spring_damper("lateral", body, GROUND, at, "y", stiffness=k)
+    m.spring_damper("vertical", body, GROUND, at=at, direction="z", stiffness=k)
+    m.spring_damper("lateral", body, GROUND, at=at, direction="y", stiffness=k)
     d = derive(m)
     K = matrices(d, {"k": 1.0, "m": 1.0})[2]
     # K = k (r_z r_z^T + r_y r_y^T) with r the point's displacement row

@@ -30,13 +30,19 @@ def build() -> Model:
         "bogie",
         "bogie",
         "bogie_frame",
-        mass,
-        (0, 0, yaw),
-        (0, 0, wheel.rolling_radius),
-        ("y", "yaw"),
+        mass=mass,
+        inertia=(0, 0, yaw),
+        position=(0, 0, wheel.rolling_radius),
+        dofs=("y", "yaw"),
     )
     for sign, axle in ((1, "leading_axle"), (-1, "trailing_axle")):
         wheel_pair(
-            m, bogie, sign * a, wheel, gravitational_stiffness=False, spin_creep=False, prefix=axle
+            m,
+            bogie,
+            axle_x=sign * a,
+            wheel=wheel,
+            gravitational_stiffness=False,
+            spin_creep=False,
+            prefix=axle,
         )
     return m

@@ -28,7 +28,7 @@ BOGIES = ((1, "front"), (-1, "rear"))
 AXLES = ((1, "leading"), (-1, "trailing"))
 
 
-def stiffness_and_damping(m, stage, direction, text, tag, stiffness=True, damping=True):
+def stiffness_and_damping(m, stage, direction, *, text, tag, stiffness=True, damping=True):
     """Declare `{stage}_{direction}_stiffness` and `_damping` (either may be left out)."""
     axis = DIRECTION_AXIS[direction]
     k = (
@@ -56,7 +56,7 @@ def stiffness_and_damping(m, stage, direction, text, tag, stiffness=True, dampin
     return k, c
 
 
-def mass_and_inertia(m, stem, label, tag, axes=("roll", "pitch", "yaw"), mass_text=None):
+def mass_and_inertia(m, stem, label, tag, *, axes=("roll", "pitch", "yaw"), mass_text=None):
     """Declare `{stem}_mass` and `{stem}_{axis}_inertia` parameters of one body."""
     mass = m.parameter(
         f"{stem}_mass", "kg", mass_text or f"mass of one {label}", "mass", f"m_{{{tag}}}"
@@ -215,6 +215,7 @@ def layered_track(m) -> TrackSupport:
 def wheel_pair(
     m,
     body,
+    *,
     axle_x,
     wheel: WheelGeometry,
     wheel_load=None,
@@ -260,7 +261,7 @@ class Coach:
 
 
 def two_bogie_coach(
-    m, tags, heights, bolsters=False, car_mass_text="car body mass", *, car_outline=()
+    m, *, tags, heights, bolsters=False, car_mass_text="car body mass", car_outline=()
 ):
     """Declare the bodies of a two-bogie coach and their parameters: car body (5 DoF),
     optionally two bolsters (y, z, roll), two bogie frames (5 DoF) and four spinning
@@ -269,6 +270,38 @@ def two_bogie_coach(
     of heights above rail, which must include the c.g. of every body group. `car_outline`
     is the car body's (length, width, top above rail [m], source), for the runtime's
     checks of points on it and for drawings."""
+    g = _gravity_and_preload(m)
+    masses = _body_masses(m, tags, bolsters=bolsters, car_mass_text=car_mass_text)
+    half_distance = m.parameter(
+        "semi_bogie_centre_distance",
+        "m",
+        "half the distance between bogie centres",
+        "length",
+        "l_B",
+    )
+    semi_wheelbase = m.parameter("semi_wheelbase", "m", "half the bogie wheelbase", "length", "l_W")
+    wheel = wheel_geometry(m)
+    h = heights_above_rail(m, heights)
+    axle_load = _axle_load(m, g, masses)
+    car_mass, car_inertia = masses["car_body"]
+    car = m.body(
+        "car_body",
+        "car body",
+        "car_body",
+        mass=car_mass,
+        inertia=car_inertia,
+        position=(0, 0, h["car_body_cg"]),
+        dofs=ALL_DOFS,
+        outline=tuple(car_outline),
+    )
+    xs = {bogie: sign * half_distance for sign, bogie in BOGIES}
+    coach = Coach(car, {}, {}, [], xs, wheel, axle_load, h)
+    _bogie_bodies(m, coach, masses, semi_wheelbase)
+    return coach
+
+
+def _gravity_and_preload(m):
+    """Declare g (the model's gravity) and the switch of the preload geometry; returns g."""
     g = m.parameter(
         "gravitational_acceleration", "m/s^2", "acceleration due to gravity", "acceleration", "g"
     )
@@ -281,89 +314,90 @@ def two_bogie_coach(
         "switch",
         r"\epsilon_{p}",
     )
-    car_mass, car_inertia = mass_and_inertia(
-        m, "car_body", "car body", tags["car_body"], mass_text=car_mass_text
-    )
-    if bolsters:
-        bolster_mass, (bolster_roll,) = mass_and_inertia(
-            m, "bolster", "bolster", tags["bolster"], ("roll",)
+    return g
+
+
+def _body_masses(m, tags, *, bolsters, car_mass_text):
+    """{group: (mass, inertias)} of the coach's body groups ('bolster' only with
+    bolsters, its inertia the roll one alone)."""
+    masses = {
+        "car_body": mass_and_inertia(
+            m, "car_body", "car body", tags["car_body"], mass_text=car_mass_text
         )
-    frame_mass, frame_inertia = mass_and_inertia(
-        m, "bogie_frame", "bogie frame", tags["bogie_frame"]
+    }
+    if bolsters:
+        masses["bolster"] = mass_and_inertia(
+            m, "bolster", "bolster", tags["bolster"], axes=("roll",)
+        )
+    masses["bogie_frame"] = mass_and_inertia(m, "bogie_frame", "bogie frame", tags["bogie_frame"])
+    masses["wheelset"] = mass_and_inertia(
+        m, "wheelset", "wheelset", tags["wheelset"], axes=("roll", "spin", "yaw")
     )
-    ws_mass, ws_inertia = mass_and_inertia(
-        m, "wheelset", "wheelset", tags["wheelset"], ("roll", "spin", "yaw")
-    )
-    half_distance = m.parameter(
-        "semi_bogie_centre_distance",
-        "m",
-        "half the distance between bogie centres",
-        "length",
-        "l_B",
-    )
-    semi_wheelbase = m.parameter("semi_wheelbase", "m", "half the bogie wheelbase", "length", "l_W")
-    wheel = wheel_geometry(m)
-    h = heights_above_rail(m, heights)
-    sprung = car_mass / 4 + frame_mass / 2 + (bolster_mass / 2 if bolsters else 0)
-    axle_load = m.derived_quantity(
+    return masses
+
+
+def _axle_load(m, g, masses):
+    """Declare the static axle load: the share of the sprung bodies and the wheelset."""
+    bolsters = "bolster" in masses
+    sprung = masses["car_body"][0] / 4 + masses["bogie_frame"][0] / 2
+    sprung += masses["bolster"][0] / 2 if bolsters else 0
+    return m.derived_quantity(
         "axle_load",
-        g * (sprung + ws_mass),
+        g * (sprung + masses["wheelset"][0]),
         "N",
         "static axle load: a quarter of the car body, half a "
         + ("bolster and half a " if bolsters else "")
         + "bogie frame, and the wheelset",
         "W",
     )
-    car = m.body(
-        "car_body",
-        "car body",
-        "car_body",
-        car_mass,
-        car_inertia,
-        (0, 0, h["car_body_cg"]),
-        ALL_DOFS,
-        outline=tuple(car_outline),
-    )
-    xs = {bogie: sign * half_distance for sign, bogie in BOGIES}
-    coach = Coach(car, {}, {}, [], xs, wheel, axle_load, h)
-    if bolsters:
-        for bogie, x in xs.items():
+
+
+def _bogie_bodies(m, coach, masses, semi_wheelbase):
+    """Declare the bolsters (if any), then the bogie frames, then the wheelsets."""
+    h, wheel = coach.heights, coach.wheel
+    if "bolster" in masses:
+        bolster_mass, (bolster_roll,) = masses["bolster"]
+        for bogie, x in coach.bogie_x.items():
             coach.bolsters[bogie] = m.body(
                 f"{bogie}_bolster",
                 f"{bogie} bolster",
                 "bolster",
-                bolster_mass,
-                (bolster_roll, 0, 0),
-                (x, 0, h["bolster_cg"]),
-                ("y", "z", "roll"),
+                mass=bolster_mass,
+                inertia=(bolster_roll, 0, 0),
+                position=(x, 0, h["bolster_cg"]),
+                dofs=("y", "z", "roll"),
             )
-    for bogie, x in xs.items():
+    frame_mass, frame_inertia = masses["bogie_frame"]
+    for bogie, x in coach.bogie_x.items():
         coach.frames[bogie] = m.body(
             f"{bogie}_bogie_frame",
             f"{bogie} bogie frame",
             "bogie_frame",
-            frame_mass,
-            frame_inertia,
-            (x, 0, h["bogie_frame_cg"]),
-            ALL_DOFS,
+            mass=frame_mass,
+            inertia=frame_inertia,
+            position=(x, 0, h["bogie_frame_cg"]),
+            dofs=ALL_DOFS,
         )
-    for bogie, xb in xs.items():
+    ws_mass, ws_inertia = masses["wheelset"]
+    for bogie, xb in coach.bogie_x.items():
         for axle_sign, axle in AXLES:
             x = xb + axle_sign * semi_wheelbase
             ws = m.body(
                 f"{bogie}_{axle}_wheelset",
                 f"{bogie} bogie {axle} wheelset",
                 "wheelset",
-                ws_mass,
-                ws_inertia,
-                (x, 0, wheel.rolling_radius),
-                ("y", "z", "roll", "yaw"),
+                mass=ws_mass,
+                inertia=ws_inertia,
+                position=(x, 0, wheel.rolling_radius),
+                dofs=("y", "z", "roll", "yaw"),
                 spin_radius=wheel.rolling_radius,
             )
             coach.wheelsets.append((bogie, x, ws))
-    return coach
 
 
-def element(m, name, a, b, at, direction, k_c, stage):
+def element(m, name, a, b, *, at, direction, stiffness_damping, stage):
     """A spring-damper from a (stiffness, damping) pair (either may be None)."""
-    return m.spring_damper(name, a, b, at, direction, k_c[0], k_c[1], stage)
+    stiffness, damping = stiffness_damping
+    return m.spring_damper(
+        name, a, b, at=at, direction=direction, stiffness=stiffness, damping=damping, stage=stage
+    )

@@ -33,10 +33,28 @@ def build() -> Model:
         "with linear Kalker creep (R. C. Sharma, IJVSS 5(1) 9-14, 2013).",
         default_parameter_set="icf_gs_loaded_calibrated_sourced",
     )
-    coach = two_bogie_coach(
+    coach = _coach(m)
+    t_c, t_b, t_w, l_p, l_s = _spacings(m)
+    lengths = {
+        n: m.parameter(f"{n}_length", "m", text, "length", sym)
+        for n, text, sym in (
+            ("primary_spring", "installed (loaded) length of an axle-box coil spring", "L_p"),
+            ("swing_link", "bolster hanger (swing link) length, pin to pin", "L_h"),
+        )
+    }
+    suspension = _suspension_parameters(m)
+    _bolster_suspension(m, coach, (t_c, t_b, l_s), lengths, suspension)
+    _axle_box_suspension(m, coach, (t_w, l_p), lengths["primary_spring"], suspension["primary"])
+    return m
+
+
+def _coach(m):
+    """The coach's bodies, with the paper's subscripts (1 car body, 2 bolster, 4 frame, 6
+    wheelset) and its heights above rail."""
+    return two_bogie_coach(
         m,
-        {"car_body": "1", "bolster": "2", "bogie_frame": "4", "wheelset": "6"},
-        (
+        tags={"car_body": "1", "bolster": "2", "bogie_frame": "4", "wheelset": "6"},
+        heights=(
             ("car_body_cg", "car body centre of gravity", "1"),
             ("bolster_cg", "bolster centre of gravity", "2"),
             ("bogie_frame_cg", "bogie frame centre of gravity", "4"),
@@ -55,84 +73,79 @@ def build() -> Model:
             "rail (public ICF data, high confidence for width and height)",
         ),
     )
-    P = m.parameter
-    t_c = P(
-        "side_bearer_lateral_semi_spacing",
-        "m",
-        "lateral semi-spacing of side bearers",
-        "length",
-        "t_C",
-    )
-    t_b = P(
-        "secondary_lateral_semi_spacing",
-        "m",
-        "lateral semi-spacing of bolster springs",
-        "length",
-        "t_B",
-    )
-    t_w = P(
-        "primary_lateral_semi_spacing",
-        "m",
-        "lateral semi-spacing of axle-box springs",
-        "length",
-        "t_W",
-    )
-    l_p = P(
-        "primary_spring_longitudinal_semi_spacing",
-        "m",
-        "fore/aft offset of each axle-box coil spring from the axle centre",
-        "length",
-        "l_A",
-    )
-    l_s = P(
-        "secondary_spring_longitudinal_semi_spacing",
-        "m",
-        "fore/aft offset of each bolster spring (and its swing link) from the bogie centre",
-        "length",
-        "l_S",
-    )
-    lengths = {
-        n: P(f"{n}_length", "m", text, "length", sym)
-        for n, text, sym in (
-            ("primary_spring", "installed (loaded) length of an axle-box coil spring", "L_p"),
-            ("swing_link", "bolster hanger (swing link) length, pin to pin", "L_h"),
+
+
+def _spacings(m):
+    """The suspension's lateral and longitudinal semi-spacings (t_C, t_B, t_W, l_A, l_S)."""
+    return tuple(
+        m.parameter(name, "m", text, "length", symbol)
+        for name, text, symbol in (
+            ("side_bearer_lateral_semi_spacing", "lateral semi-spacing of side bearers", "t_C"),
+            (
+                "secondary_lateral_semi_spacing",
+                "lateral semi-spacing of bolster springs",
+                "t_B",
+            ),
+            (
+                "primary_lateral_semi_spacing",
+                "lateral semi-spacing of axle-box springs",
+                "t_W",
+            ),
+            (
+                "primary_spring_longitudinal_semi_spacing",
+                "fore/aft offset of each axle-box coil spring from the axle centre",
+                "l_A",
+            ),
+            (
+                "secondary_spring_longitudinal_semi_spacing",
+                "fore/aft offset of each bolster spring (and its swing link) from the bogie centre",
+                "l_S",
+            ),
         )
-    }
+    )
+
+
+def _suspension_parameters(m):
+    """{stage: [(stiffness, damping) per direction]} of the side bearers, the secondary
+    and the primary suspension, per element."""
     kc = partial(stiffness_and_damping, m)
-    suspension = {
+    return {
         "side_bearer": [
-            kc("side_bearer", d, "side bearer / centre pivot (2 per bogie)", "C")
+            kc("side_bearer", d, text="side bearer / centre pivot (2 per bogie)", tag="C")
             for d in ("vertical", "lateral")
         ],
         "secondary": [
             kc(
                 "secondary",
                 "vertical",
-                "secondary: bolster spring (4 per bogie), hydraulic damper (2 per bogie)",
-                "2",
+                text="secondary: bolster spring (4 per bogie), hydraulic damper (2 per bogie)",
+                tag="2",
             ),
             kc(
                 "secondary",
                 "lateral",
-                "secondary, bolster springs' shear in parallel with the swing links (2 per bogie)",
-                "2",
+                text="secondary, bolster springs' shear in parallel with the swing links "
+                "(2 per bogie)",
+                tag="2",
             ),
         ],
         "primary": [
-            kc("primary", "vertical", "primary axle-box spring and dashpot (4 per wheelset)", "1"),
-            kc("primary", "lateral", "primary, per axle box (2 per wheelset)", "1"),
+            kc(
+                "primary",
+                "vertical",
+                text="primary axle-box spring and dashpot (4 per wheelset)",
+                tag="1",
+            ),
+            kc("primary", "lateral", text="primary, per axle box (2 per wheelset)", tag="1"),
             kc(
                 "primary",
                 "longitudinal",
-                "primary guide, per axle box (2 per wheelset; restrains wheelset yaw)",
-                "1",
+                text="primary guide, per axle box (2 per wheelset; restrains wheelset yaw)",
+                tag="1",
                 damping=False,
             ),
         ],
     }
-    _bolster_suspension(m, coach, (t_c, t_b, l_s), lengths, suspension)
-    _axle_box_suspension(m, coach, (t_w, l_p), lengths["primary_spring"], suspension["primary"])
-    return m
 
 
 def _bolster_suspension(m, coach, geometry, lengths, suspension):
@@ -144,57 +157,99 @@ def _bolster_suspension(m, coach, geometry, lengths, suspension):
     load enters the frame at the link's upper pin (the frame touches the load path only
     there: frame, link, lower spring beam, spring, bolster)."""
     t_c, t_b, l_s = geometry
-    (sb_vert, sb_lat), (sec_vert, sec_lat) = suspension["side_bearer"], suspension["secondary"]
+    sec_vert, sec_lat = suspension["secondary"]
     h, car, add = coach.heights, coach.car, partial(element, m)
-    mid, link = h["secondary_suspension"], lengths["swing_link"]
     for bogie, xb in coach.bogie_x.items():
         bol, fr = coach.bolsters[bogie], coach.frames[bogie]
         for s, side in SIDES:
-            at = (xb, s * t_c, h["side_bearer"])
-            m.spring_damper(
-                f"{bogie}_side_bearer_{side}_vertical",
-                car,
-                bol,
-                at,
-                "z",
-                *sb_vert,
-                "side bearer",
-                line_of_action="ground",
+            _side_bearer(
+                m,
+                f"{bogie}_side_bearer_{side}",
+                (car, bol),
+                (xb, s * t_c, h["side_bearer"]),
+                suspension["side_bearer"],
             )
-            add(f"{bogie}_side_bearer_{side}_lateral", car, bol, at, "y", sb_lat, "side bearer")
             for fs, fore in FORE_AFT:
-                x = xb + fs * l_s
-                spring = m.spring_damper(
-                    f"{bogie}_secondary_spring_{side}_{fore}",
-                    bol,
-                    fr,
-                    (x, s * t_b, mid),
-                    "z",
-                    sec_vert[0],
-                    None,
-                    "secondary",
-                    line_of_action="ground",
+                _hung_bolster_spring(
+                    m,
+                    bogie,
+                    f"{side}_{fore}",
+                    (bol, fr),
+                    (xb + fs * l_s, s * t_b, h["secondary_suspension"]),
+                    link=lengths["swing_link"],
+                    stiffness=sec_vert[0],
                 )
-                m.swing_link(
-                    f"{bogie}_swing_link_{side}_{fore}",
-                    fr,
-                    bol,
-                    (x, s * t_b, mid + link / 2),
-                    link,
-                    spring,
-                    "secondary",
-                )
-            at = (xb, s * t_b, mid)
+            at = (xb, s * t_b, h["secondary_suspension"])
             add(
                 f"{bogie}_secondary_damper_{side}_vertical",
                 bol,
                 fr,
-                at,
-                "z",
-                (None, sec_vert[1]),
-                "secondary",
+                at=at,
+                direction="z",
+                stiffness_damping=(None, sec_vert[1]),
+                stage="secondary",
             )
-            add(f"{bogie}_secondary_{side}_lateral", bol, fr, at, "y", sec_lat, "secondary")
+            add(
+                f"{bogie}_secondary_{side}_lateral",
+                bol,
+                fr,
+                at=at,
+                direction="y",
+                stiffness_damping=sec_lat,
+                stage="secondary",
+            )
+
+
+def _side_bearer(m, name, bodies, at, elements):
+    """One side bearer: a vertical dead load (the body rests on it) and a lateral element."""
+    (vertical, lateral), (car, bolster) = elements, bodies
+    m.spring_damper(
+        f"{name}_vertical",
+        car,
+        bolster,
+        at=at,
+        direction="z",
+        stiffness=vertical[0],
+        damping=vertical[1],
+        stage="side bearer",
+        line_of_action="ground",
+    )
+    element(
+        m,
+        f"{name}_lateral",
+        car,
+        bolster,
+        at=at,
+        direction="y",
+        stiffness_damping=lateral,
+        stage="side bearer",
+    )
+
+
+def _hung_bolster_spring(m, bogie, where, bodies, at, *, link, stiffness):
+    """A bolster spring (a dead load at `at`) and the swing link it hangs on, the link's
+    upper pin on the frame half a link above the spring."""
+    bolster, frame = bodies
+    spring = m.spring_damper(
+        f"{bogie}_secondary_spring_{where}",
+        bolster,
+        frame,
+        at=at,
+        direction="z",
+        stiffness=stiffness,
+        damping=None,
+        stage="secondary",
+        line_of_action="ground",
+    )
+    m.swing_link(
+        f"{bogie}_swing_link_{where}",
+        frame,
+        bolster,
+        upper=(at[0], at[1], at[2] + link / 2),
+        length=link,
+        in_series_with=spring,
+        stage="secondary",
+    )
 
 
 def _axle_box_suspension(m, coach, geometry, length, primary):
@@ -218,21 +273,30 @@ def _axle_box_suspension(m, coach, geometry, length, primary):
                     f"{ws.name}.primary_{side}_{fore}_vertical",
                     fr,
                     ws,
-                    (xs, s * t_w, mid + length / 2),
-                    (xs, s * t_w, mid - length / 2),
-                    *pri_vert,
-                    "primary",
+                    top=(xs, s * t_w, mid + length / 2),
+                    bottom=(xs, s * t_w, mid - length / 2),
+                    stiffness=pri_vert[0],
+                    damping=pri_vert[1],
+                    stage="primary",
                     under_load=("x", "y"),
                 )
             at = (x, s * t_w, mid)
-            add(f"{ws.name}.primary_{side}_lateral", fr, ws, at, "y", pri_lat, "primary")
+            add(
+                f"{ws.name}.primary_{side}_lateral",
+                fr,
+                ws,
+                at=at,
+                direction="y",
+                stiffness_damping=pri_lat,
+                stage="primary",
+            )
             add(
                 f"{ws.name}.primary_{side}_longitudinal",
                 fr,
                 ws,
-                at,
-                "x",
-                (pri_long, None),
-                "primary",
+                at=at,
+                direction="x",
+                stiffness_damping=(pri_long, None),
+                stage="primary",
             )
-        wheel_pair(m, ws, x, coach.wheel, wheel_load=coach.axle_load / 2, track=track)
+        wheel_pair(m, ws, axle_x=x, wheel=coach.wheel, wheel_load=coach.axle_load / 2, track=track)

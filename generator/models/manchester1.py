@@ -30,25 +30,7 @@ def build() -> Model:
         "for Rail Vehicle Simulation, VSD 30 (1998) 295-313).",
         default_parameter_set="manchester1_passenger",
     )
-    coach = two_bogie_coach(
-        m,
-        {"car_body": "c", "bogie_frame": "b", "wheelset": "w"},
-        (
-            ("car_body_cg", "car body centre of gravity", "c"),
-            ("secondary_suspension", "secondary suspension", "s"),
-            ("bogie_frame_cg", "bogie frame centre of gravity", "b"),
-            ("primary_suspension", "primary suspension", "p"),
-        ),
-        car_outline=(
-            23.0,
-            2.8,
-            3.9,
-            "estimated: the benchmark publishes no body dimensions; a 19 m bogie-centre "
-            "passenger coach of British Mk 3 size (23 m x 2.74 m, about 3.9 m above rail). "
-            "The published inertias read as a uniform box give 27 m x 2.8 m, an upper "
-            "bound, since a shell carries its mass at its walls",
-        ),
-    )
+    coach = _coach(m)
     P = m.parameter
     t_s = P(
         "secondary_lateral_semi_spacing",
@@ -66,18 +48,51 @@ def build() -> Model:
     )
     kc = partial(stiffness_and_damping, m)
     primary = {
-        d: kc("primary", d, "primary, per axle box (2 per wheelset):", "p") for d in DIRECTIONS
+        d: kc("primary", d, text="primary, per axle box (2 per wheelset):", tag="p")
+        for d in DIRECTIONS
     }
     secondary = {
         d: kc(
             "secondary",
             d,
-            "secondary, per bogie side (2 per bogie):",
-            "s",
+            text="secondary, per bogie side (2 per bogie):",
+            tag="s",
             damping=(d != "longitudinal"),
         )
         for d in DIRECTIONS
     }
+    _secondary_suspension(m, coach, t_s, secondary)
+    _primary_suspension(m, coach, t_p, primary)
+    return m
+
+
+def _coach(m):
+    """The coach's bodies (no bolsters), with the benchmark's subscripts and heights."""
+    return two_bogie_coach(
+        m,
+        tags={"car_body": "c", "bogie_frame": "b", "wheelset": "w"},
+        heights=(
+            ("car_body_cg", "car body centre of gravity", "c"),
+            ("secondary_suspension", "secondary suspension", "s"),
+            ("bogie_frame_cg", "bogie frame centre of gravity", "b"),
+            ("primary_suspension", "primary suspension", "p"),
+        ),
+        car_outline=(
+            23.0,
+            2.8,
+            3.9,
+            "estimated: the benchmark publishes no body dimensions; a 19 m bogie-centre "
+            "passenger coach of British Mk 3 size (23 m x 2.74 m, about 3.9 m above rail). "
+            "The published inertias read as a uniform box give 27 m x 2.8 m, an upper "
+            "bound, since a shell carries its mass at its walls",
+        ),
+    )
+
+
+def _secondary_suspension(m, coach, semi_spacing, secondary):
+    """Per bogie side a spring-damper in each direction between car body and frame, and
+    per bogie the secondary yaw (bending) stiffness and the anti-roll bar."""
+    P = m.parameter
     yaw_stiffness = P(
         "secondary_yaw_stiffness",
         "N*m/rad",
@@ -92,7 +107,29 @@ def build() -> Model:
         "stiffness",
         r"k_{\phi}",
     )
-    rail = P(
+    car = coach.car
+    for bogie, xb in coach.bogie_x.items():
+        fr = coach.frames[bogie]
+        for s, side in SIDES:
+            at = (xb, s * semi_spacing, coach.heights["secondary_suspension"])
+            _dead_loads(m, f"{bogie}_secondary_{side}", (car, fr), at, secondary, stage="secondary")
+        m.torsion(
+            f"{bogie}_secondary_yaw",
+            car,
+            fr,
+            dof="yaw",
+            stiffness=yaw_stiffness,
+            stage="secondary",
+        )
+        m.torsion(
+            f"{bogie}_anti_roll_bar", car, fr, dof="roll", stiffness=anti_roll, stage="secondary"
+        )
+
+
+def _primary_suspension(m, coach, semi_spacing, primary):
+    """Per axle box a spring-damper in each direction between frame and wheelset, and each
+    wheelset's two wheel-rail contacts on a stiff vertical support (the rigid track)."""
+    rail = m.parameter(
         "rail_support_stiffness",
         "N/m",
         "vertical stiffness under each wheel's rail head "
@@ -100,41 +137,26 @@ def build() -> Model:
         "track_stiffness",
         "k_r",
     )
-    h, car = coach.heights, coach.car
-    for bogie, xb in coach.bogie_x.items():
-        fr = coach.frames[bogie]
-        for s, side in SIDES:
-            at = (xb, s * t_s, h["secondary_suspension"])
-            for direction, (k, c) in secondary.items():
-                m.spring_damper(
-                    f"{bogie}_secondary_{side}_{direction}",
-                    car,
-                    fr,
-                    at,
-                    DIRECTION_AXIS[direction],
-                    k,
-                    c,
-                    "secondary",
-                    line_of_action="ground",
-                )
-        m.torsion(f"{bogie}_secondary_yaw", car, fr, "yaw", yaw_stiffness, None, "secondary")
-        m.torsion(f"{bogie}_anti_roll_bar", car, fr, "roll", anti_roll, None, "secondary")
     track = TrackSupport(vertical_stiffness=[rail])
     for bogie, x, ws in coach.wheelsets:
         fr = coach.frames[bogie]
         for s, side in SIDES:
-            at = (x, s * t_p, h["primary_suspension"])
-            for direction, (k, c) in primary.items():
-                m.spring_damper(
-                    f"{ws.name}.primary_{side}_{direction}",
-                    fr,
-                    ws,
-                    at,
-                    DIRECTION_AXIS[direction],
-                    k,
-                    c,
-                    "primary",
-                    line_of_action="ground",
-                )
-        wheel_pair(m, ws, x, coach.wheel, wheel_load=coach.axle_load / 2, track=track)
-    return m
+            at = (x, s * semi_spacing, coach.heights["primary_suspension"])
+            _dead_loads(m, f"{ws.name}.primary_{side}", (fr, ws), at, primary, stage="primary")
+        wheel_pair(m, ws, axle_x=x, wheel=coach.wheel, wheel_load=coach.axle_load / 2, track=track)
+
+
+def _dead_loads(m, name, bodies, at, elements, *, stage):
+    """One spring-damper `{name}_{direction}` per direction of `elements` at `at`, each
+    with a fixed line of action."""
+    for direction, (k, c) in elements.items():
+        m.spring_damper(
+            f"{name}_{direction}",
+            *bodies,
+            at=at,
+            direction=DIRECTION_AXIS[direction],
+            stiffness=k,
+            damping=c,
+            stage=stage,
+            line_of_action="ground",
+        )

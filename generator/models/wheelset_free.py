@@ -29,12 +29,18 @@ def build() -> Model:
         "wheelset",
         "wheelset",
         "wheelset",
-        mass,
-        (0, 0, yaw),
-        (0, 0, wheel.rolling_radius),
-        ("y", "yaw"),
+        mass=mass,
+        inertia=(0, 0, yaw),
+        position=(0, 0, wheel.rolling_radius),
+        dofs=("y", "yaw"),
     )
     wheel_pair(
-        m, ws, 0, wheel, wheel_load=load / 2, gravitational_stiffness=False, spin_creep=False
+        m,
+        ws,
+        axle_x=0,
+        wheel=wheel,
+        wheel_load=load / 2,
+        gravitational_stiffness=False,
+        spin_creep=False,
     )
     return m

@@ -43,11 +43,18 @@ def build() -> Model:
         "wheelset",
         "wheelset",
         "wheelset",
-        mass,
-        inertia,
-        (0, 0, wheel.rolling_radius),
-        ("y", "z", "roll", "yaw"),
+        mass=mass,
+        inertia=inertia,
+        position=(0, 0, wheel.rolling_radius),
+        dofs=("y", "z", "roll", "yaw"),
         spin_radius=wheel.rolling_radius,
     )
-    wheel_pair(m, ws, 0, wheel, wheel_load=load / 2, track=TrackSupport(vertical_stiffness=[rail]))
+    wheel_pair(
+        m,
+        ws,
+        axle_x=0,
+        wheel=wheel,
+        wheel_load=load / 2,
+        track=TrackSupport(vertical_stiffness=[rail]),
+    )
     return m

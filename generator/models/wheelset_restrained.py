@@ -31,20 +31,20 @@ def build() -> Model:
         "wheelset",
         "wheelset",
         "wheelset",
-        mass,
-        (0, 0, yaw),
-        (0, 0, wheel.rolling_radius),
-        ("y", "yaw"),
+        mass=mass,
+        inertia=(0, 0, yaw),
+        position=(0, 0, wheel.rolling_radius),
+        dofs=("y", "yaw"),
     )
     m.spring_damper(
         "lateral_restraint",
         ws,
         GROUND,
-        (0, 0, wheel.rolling_radius),
-        "y",
+        at=(0, 0, wheel.rolling_radius),
+        direction="y",
         stiffness=k_y,
         stage="restraint",
     )
-    m.torsion("yaw_restraint", ws, GROUND, "yaw", stiffness=k_psi, stage="restraint")
-    wheel_pair(m, ws, 0, wheel, gravitational_stiffness=False, spin_creep=False)
+    m.torsion("yaw_restraint", ws, GROUND, dof="yaw", stiffness=k_psi, stage="restraint")
+    wheel_pair(m, ws, axle_x=0, wheel=wheel, gravitational_stiffness=False, spin_creep=False)
     return m
