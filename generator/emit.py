@@ -12,6 +12,7 @@ from __future__ import annotations
 import json
 import re
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import jinja2
@@ -268,19 +269,7 @@ def _code_context(derivation, printer, python, shared):
         return wrap(f"{declare}{target} = ", code(expr), "" if python else ";", indent, python)
 
     inner = 4 if python else 8  # C: inside a { } block per term
-
-    def printed(blocks_, array):
-        """[(block, temporaries, [(label, statement)])]: `array[k] = entry k`."""
-        out = []
-        for b in blocks_:
-            temps = [statement(str(t), e, inner) for t, e in b.temporaries]
-            entries = [
-                (label, statement(f"{array}[{b.offset + k}]", e, inner))
-                for k, (_, _, e, label) in enumerate(b.entries)
-            ]
-            out.append((b, temps, entries))
-        return out
-
+    printed = partial(_printed, statement=partial(statement, indent=inner))
     d_exprs = [e for db in derivative_blocks for _, e in db.entries]
     d_used, d_derived = used_quantities(model, d_exprs)
     positions = _positions(derivation)
@@ -317,6 +306,19 @@ def _code_context(derivation, printer, python, shared):
             "derivative_parameter": [db.index for db in derivative_blocks for _ in db.entries],
         },
     )
+
+
+def _printed(blocks, array, *, statement):
+    """[(block, temporaries, [(label, statement)])]: `array[k] = entry k`."""
+    out = []
+    for b in blocks:
+        temps = [statement(str(t), e) for t, e in b.temporaries]
+        entries = [
+            (label, statement(f"{array}[{b.offset + k}]", e))
+            for k, (_, _, e, label) in enumerate(b.entries)
+        ]
+        out.append((b, temps, entries))
+    return out
 
 
 def _positions(derivation):

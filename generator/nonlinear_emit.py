@@ -54,20 +54,13 @@ def _context(derivation, printer, python, parts):
         declare = "" if python or "[" in target else "const double "
         return wrap(f"{declare}{target} = ", code(expr), "" if python else ";", indent, python)
 
-    pose_exprs = [e for *_, e in kinematics.pose + kinematics.jacobian + kinematics.hessian]
-    pose_used, pose_derived = used_quantities(model, pose_exprs)
-    free = set().union(*(sp.sympify(e).free_symbols for e in pose_exprs)) if pose_exprs else set()
-    coordinates = [(str(q), k) for q, k in _coordinate_symbols(derivation) if q in free]
     term_exprs = [e for b in blocks for _, e in b.temporaries] + [
         e for b in blocks for *_, e, _ in b.entries
     ]
     used, derived = used_quantities(model, term_exprs)
     c_used, c_derived = used_quantities(model, [e for *_, e in constants])
-    n_pose = len(nc.POSE)
-    index = "..., " if python else ""
     more = _derivatives(derivation, blocks, constants, printer) if python else {}
-    return more | dict(
-        pose_parameters=[k for k, _ in pose_used],
+    terms = dict(
         used=used,
         derived=[statement(d.name, d.expr) for d in derived],
         printed=[
@@ -94,6 +87,22 @@ def _context(derivation, printer, python, parts):
             if e != 0
         ],  # fmt: skip
         flags=flags,
+    )
+    return more | terms | _pose_context(derivation, kinematics, statement, python)
+
+
+def _pose_context(derivation, kinematics, statement, python):
+    """What a template prints of the axle poses, their Jacobian and Hessian entries and
+    the parameters and coordinates they read."""
+    model = derivation.model
+    pose_exprs = [e for *_, e in kinematics.pose + kinematics.jacobian + kinematics.hessian]
+    pose_used, pose_derived = used_quantities(model, pose_exprs)
+    free = set().union(*(sp.sympify(e).free_symbols for e in pose_exprs)) if pose_exprs else set()
+    coordinates = [(str(q), k) for q, k in _coordinate_symbols(derivation) if q in free]
+    n_pose = len(nc.POSE)
+    index = "..., " if python else ""
+    return dict(
+        pose_parameters=[k for k, _ in pose_used],
         pose_used=pose_used,
         pose_derived=[statement(d.name, d.expr) for d in pose_derived],
         pose_coordinates=coordinates,
