@@ -149,7 +149,7 @@ class EndPoints:
     axis: int
 
 
-def spring_damper_energies(name, kin, deflection, bodies, stiffness, damping, excitation=None):
+def spring_damper_energies(name, kin, deflection, bodies, stiffness, damping, *, excitation=None):
     """1/2 k (d - xi)^2 and 1/2 c (d' - xi')^2 of a linear spring and damper acting on the
     deflection d (an expression of the kinematics), optionally against a track input."""
     out = []

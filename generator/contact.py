@@ -146,7 +146,7 @@ class WheelRailContact:
                 (self.body,),
                 k,
                 c,
-                excitations[direction],
+                excitation=excitations[direction],
             )
         return out
 

@@ -209,7 +209,7 @@ def contact(law, s: Symbols, *, extra=()):
     point = _gap(s, s.value, let)
     normal = let("normal", sp.Piecewise((point.unclipped, point.unclipped > 0), (0, True)))
     work = let("work", normal - (1 - c["gravitational"]) * c["static_load"])
-    loads, values = _resolved(law, s, s.value, point, normal, work, let)
+    loads, values = _resolved(law, s, s.value, point, normal, work, let=let)
     values = (*loads, *values[:-1])  # a single point's vertical force is its normal one
     return tape, dict(zip(OUTPUTS, values, strict=True))
 
@@ -233,7 +233,7 @@ def two_point_contact(law, s: Symbols):
         static = (1 - c["gravitational"]) * c["static_load"] if points == 0 else 0
         work = named("work", normal - static)
         point_loads, point_values = _resolved(
-            law, s, channels, point, normal, work, named, plane=points == 1
+            law, s, channels, point, normal, work, let=named, plane=points == 1
         )
         loads.append(point_loads)
         values.append(point_values)
@@ -311,7 +311,7 @@ def _shared(s: Symbols, tread: _Point, flange: _Point, let):
     )
 
 
-def _resolved(law, s: Symbols, channels, point: _Point, normal, work, let, *, plane=False):
+def _resolved(law, s: Symbols, channels, point: _Point, normal, work, *, let, plane=False):
     """(loads, the point's outputs POINT_OUTPUTS after the loads) of one point carrying the
     vertical force `normal` (its work `work`): creepages, creep forces and generalised
     forces. `plane`: in its contact plane (module docstring), else in the track's."""
