@@ -128,22 +128,39 @@ def test_the_contract_needs_only_the_standard_library():
     assert not {n.split(".")[0] for n in names} & {"numpy", "scipy", "railsym", "matplotlib"}
 
 
+#: The code the size rule covers: the runtime and the generator (its models included).
+SIZED = (SRC, ROOT / "generator")
+#: Functions let off the 60 lines for now, each with the reason; the test fails once one
+#: is no longer too long, so the entry goes with the reason.
+LONG_FOR_NOW = {
+    "generator/wheel_rail.py:_resolved": "one point's creepages, creep forces and loads "
+    "(75 lines): wheel_rail.py is being changed on another branch; split after it lands",
+}
+
+
 def _functions():
-    for path in sorted(SRC.rglob("*.py")):
-        for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
-                yield path, node
+    for root in SIZED:
+        for path in sorted(root.rglob("*.py")):
+            for node in ast.walk(ast.parse(path.read_text())):
+                if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                    yield path.relative_to(ROOT), node
 
 
 def test_no_function_is_over_60_lines_or_takes_more_than_6_positional_parameters():
-    too_big = []
+    """In src/railsym and generator/: a long function is split into named steps, and what
+    goes beyond six positional parameters is an option, taken by keyword."""
+    too_big, still_long = [], set()
     for path, node in _functions():
         positional = [a.arg for a in node.args.posonlyargs + node.args.args]
         positional = [a for a in positional if a not in ("self", "cls")]
         length = node.end_lineno - node.lineno + 1
-        if length > 60 or len(positional) > 6:
-            too_big.append(f"{path.relative_to(SRC)}:{node.lineno} {node.name}")
+        let_off = length > 60 and f"{path}:{node.name}" in LONG_FOR_NOW
+        if let_off:
+            still_long.add(f"{path}:{node.name}")
+        if (length > 60 and not let_off) or len(positional) > 6:
+            too_big.append(f"{path}:{node.lineno} {node.name}")
     assert not too_big, too_big
+    assert still_long == set(LONG_FOR_NOW), set(LONG_FOR_NOW) - still_long
 
 
 PUBLIC = [
