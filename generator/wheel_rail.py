@@ -209,7 +209,7 @@ def contact(law, s: Symbols, *, extra=()):
     point = _gap(s, s.value, let)
     normal = let("normal", sp.Piecewise((point.unclipped, point.unclipped > 0), (0, True)))
     work = let("work", normal - (1 - c["gravitational"]) * c["static_load"])
-    loads, values = _resolved(law, s, s.value, point, normal, work, let)
+    loads, values = _resolved(law, s, s.value, point, normal, work, let=let)
     values = (*loads, *values[:-1])  # a single point's vertical force is its normal one
     return tape, dict(zip(OUTPUTS, values, strict=True))
 
@@ -233,7 +233,7 @@ def two_point_contact(law, s: Symbols):
         static = (1 - c["gravitational"]) * c["static_load"] if points == 0 else 0
         work = named("work", normal - static)
         point_loads, point_values = _resolved(
-            law, s, channels, point, normal, work, named, plane=points == 1
+            law, s, channels, point, normal, work, let=named, plane=points == 1
         )
         loads.append(point_loads)
         values.append(point_values)
@@ -311,13 +311,12 @@ def _shared(s: Symbols, tread: _Point, flange: _Point, let):
     )
 
 
-def _resolved(law, s: Symbols, channels, point: _Point, normal, work, let, *, plane=False):
+def _resolved(law, s: Symbols, channels, point: _Point, normal, work, *, let, plane=False):
     """(loads, the point's outputs POINT_OUTPUTS after the loads) of one point carrying the
     vertical force `normal` (its work `work`): creepages, creep forces and generalised
     forces. `plane`: in its contact plane (module docstring), else in the track's."""
-    x, y, z, roll, yaw = s.pose
-    rate = s.rate
-    _, _, _, _, r_, r1, p_, p1, t = channels
+    x, y = s.pose[:2]
+    rate, t = s.rate, channels[8]
     c, side, speed = s.constant, s.constant["side"], s.speed
     turn = s.rail[4]
     load = normal
@@ -325,28 +324,7 @@ def _resolved(law, s: Symbols, channels, point: _Point, normal, work, let, *, pl
         cos_g = let("cos_contact", 1 / sp.sqrt(1 + t**2))
         sin_g = let("sin_contact", t / sp.sqrt(1 + t**2))
         load = let("normal_load", normal / cos_g)  # along the normal
-    radius = let("radius", r_ + side * roll * r1)
-    lateral_position = let("lateral_position", p_ + side * roll * p1)
-    theta = let("lead", sp.atan(side * t * sp.sin(yaw)))
-    cr, sr = let("cos_roll", sp.cos(roll)), let("sin_roll", sp.sin(roll))
-    cy, sy = let("cos_yaw", sp.cos(yaw)), let("sin_yaw", sp.sin(yaw))
-    at = (
-        let("point_x", radius * sp.sin(theta)),
-        side * lateral_position,
-        let("point_z", -radius * sp.cos(theta)),
-    )
-    rolled_y = let("rolled_y", at[1] * cr - at[2] * sr)
-    arm = (
-        let("arm_x", at[0] * cy - rolled_y * sy),
-        let("arm_y", at[0] * sy + rolled_y * cy),
-        let("arm_z", at[1] * sr + at[2] * cr),
-    )
-    spin = speed / c["rolling_radius"]
-    w = (
-        let("omega_x", rate[3] * cy - spin * sy * cr),
-        let("omega_y", rate[3] * sy + spin * cy * cr),
-        let("omega_z", rate[4] + turn + spin * sr),
-    )
+    cr, cy, sy, arm, w = _rolling(s, channels, let)
     # the frame's turn carries the axle centre too: Omega e_z x (X, Y, Z)
     slip_x = speed + rate[0] - turn * y + w[1] * arm[2] - w[2] * arm[1]
     slip_y = rate[1] + turn * x + w[2] * arm[0] - w[0] * arm[2]
@@ -386,6 +364,37 @@ def _resolved(law, s: Symbols, channels, point: _Point, normal, work, let, *, pl
     values = (point.unclipped, normal, lateral, *creepage, fx, fy, mz, sp.atan(t))
     values += (point.gap, point.grad_y, point.grad_roll, point.grad_yaw, normal + fz)
     return loads, values
+
+
+def _rolling(s: Symbols, channels, let):
+    """(cos roll, cos yaw, sin yaw, the contact point's arm from the axle centre in track
+    axes, the wheel's angular velocity with the frame's turn) of one point."""
+    roll, yaw = s.pose[3], s.pose[4]
+    rate, c, side, speed, turn = s.rate, s.constant, s.constant["side"], s.speed, s.rail[4]
+    r_, r1, p_, p1, t = channels[4:]
+    radius = let("radius", r_ + side * roll * r1)
+    lateral_position = let("lateral_position", p_ + side * roll * p1)
+    theta = let("lead", sp.atan(side * t * sp.sin(yaw)))
+    cr, sr = let("cos_roll", sp.cos(roll)), let("sin_roll", sp.sin(roll))
+    cy, sy = let("cos_yaw", sp.cos(yaw)), let("sin_yaw", sp.sin(yaw))
+    at = (
+        let("point_x", radius * sp.sin(theta)),
+        side * lateral_position,
+        let("point_z", -radius * sp.cos(theta)),
+    )
+    rolled_y = let("rolled_y", at[1] * cr - at[2] * sr)
+    arm = (
+        let("arm_x", at[0] * cy - rolled_y * sy),
+        let("arm_y", at[0] * sy + rolled_y * cy),
+        let("arm_z", at[1] * sr + at[2] * cr),
+    )
+    spin = speed / c["rolling_radius"]
+    w = (
+        let("omega_x", rate[3] * cy - spin * sy * cr),
+        let("omega_y", rate[3] * sy + spin * cy * cr),
+        let("omega_z", rate[4] + turn + spin * sr),
+    )
+    return cr, cy, sy, arm, w
 
 
 def contact_jacobian(tape, outputs, s: Symbols):

@@ -128,21 +128,28 @@ def test_the_contract_needs_only_the_standard_library():
     assert not {n.split(".")[0] for n in names} & {"numpy", "scipy", "railsym", "matplotlib"}
 
 
+#: The code the size rule covers: the runtime and the generator (its models included).
+SIZED = (SRC, ROOT / "generator")
+
+
 def _functions():
-    for path in sorted(SRC.rglob("*.py")):
-        for node in ast.walk(ast.parse(path.read_text())):
-            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
-                yield path, node
+    for root in SIZED:
+        for path in sorted(root.rglob("*.py")):
+            for node in ast.walk(ast.parse(path.read_text())):
+                if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                    yield path.relative_to(ROOT), node
 
 
 def test_no_function_is_over_60_lines_or_takes_more_than_6_positional_parameters():
+    """In src/railsym and generator/: a long function is split into named steps, and what
+    goes beyond six positional parameters is an option, taken by keyword."""
     too_big = []
     for path, node in _functions():
         positional = [a.arg for a in node.args.posonlyargs + node.args.args]
         positional = [a for a in positional if a not in ("self", "cls")]
         length = node.end_lineno - node.lineno + 1
         if length > 60 or len(positional) > 6:
-            too_big.append(f"{path.relative_to(SRC)}:{node.lineno} {node.name}")
+            too_big.append(f"{path}:{node.lineno} {node.name}")
     assert not too_big, too_big
 
 
