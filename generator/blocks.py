@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from enum import StrEnum
 
 import sympy as sp
 
@@ -100,15 +101,24 @@ class _Ground:
 GROUND = _Ground()
 
 
+class EnergyKind(StrEnum):
+    """What an energy is, one vocabulary for the linear derivation, the nonlinear part and
+    the LaTeX; the values are the paper's symbols (Sharma 2013: T, Vg, EP, ED)."""
+
+    KINETIC = "T"
+    GRAVITATIONAL = "Vg"  # the bodies' weight
+    POTENTIAL = "EP"  # of the displacements and track inputs
+    DISSIPATION = "ED"  # a Rayleigh dissipation function, of the rates
+
+
 @dataclass(frozen=True)
 class ElementEnergy:
-    """One energy of one element. 'EP' is potential (of the displacements and track
-    inputs), 'ED' a Rayleigh dissipation function (of the rates); `source` names the
+    """One energy of one element (POTENTIAL or DISSIPATION); `source` names the
     coefficient term it goes into, `printable` is the same energy to second order in a
     compact form for the LaTeX."""
 
     element: str
-    kind: str  # 'EP' or 'ED'
+    kind: EnergyKind
     source: str  # 'elastic', 'gravitational' or 'dampers'
     expr: sp.Expr
     printable: sp.Expr
@@ -158,7 +168,7 @@ def spring_damper_energies(name, kin, deflection, bodies, stiffness, damping, *,
         out.append(
             ElementEnergy(
                 name,
-                "EP",
+                EnergyKind.POTENTIAL,
                 "elastic",
                 stiffness * (deflection - xi) ** 2 / 2,
                 stiffness * (kin.first_order(deflection) - xi) ** 2 / 2,
@@ -169,7 +179,7 @@ def spring_damper_energies(name, kin, deflection, bodies, stiffness, damping, *,
         out.append(
             ElementEnergy(
                 name,
-                "ED",
+                EnergyKind.DISSIPATION,
                 "dampers",
                 damping * (rate - xid) ** 2 / 2,
                 damping * (kin.first_order(rate) - xid) ** 2 / 2,
@@ -188,7 +198,7 @@ def preload_energy(name, kin, deflection, force):
     return [
         ElementEnergy(
             name,
-            "EP",
+            EnergyKind.POTENTIAL,
             "preload",
             energy,
             PRELOAD_GEOMETRY * force * (deflection - kin.first_order(deflection)),

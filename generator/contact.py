@@ -22,6 +22,7 @@ from .blocks import (
     SPEED,
     CreepCoefficients,
     ElementEnergy,
+    EnergyKind,
     RigidBody,
     TrackInput,
     TrackSupport,
@@ -130,7 +131,9 @@ class WheelRailContact:
         if self.gravitational_stiffness:
             preload = -self.wheel_load * sp.expand(height)
             printable = -self.wheel_load * height
-            out.append(ElementEnergy(self.name, "EP", "gravitational", preload, printable))
+            out.append(
+                ElementEnergy(self.name, EnergyKind.POTENTIAL, "gravitational", preload, printable)
+            )
         excitations = {i.name.rsplit(".", 1)[1]: i for i in self.inputs()}
         for direction, deflection in (
             ("vertical", height),

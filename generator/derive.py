@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import sympy as sp
 
 from . import frames, statics
-from .blocks import SPEED, ElementEnergy
+from .blocks import SPEED, ElementEnergy, EnergyKind
 from .jets import hessian
 from .kinematics import JET, BodyKinematics, make_coordinates
 
@@ -40,7 +40,7 @@ class Energy:
     element's compact form, e.g. k/2 (d - xi)^2; generator.latex prints it)."""
 
     element: str
-    kind: str  # 'T', 'Vg', 'EP', 'ED'
+    kind: EnergyKind
     expr: sp.Expr
     source: str = ""  # the coefficient term it goes into ('preload': T0 times d to 2nd order)
 
@@ -171,8 +171,8 @@ def derive(model) -> Derivation:
         energies += _stamp_body(asm, curve, kin, body, index)
         if model.gravity is not None:
             weight = body.mass * model.gravity * kin.centre(body)[2]
-            energies.append(Energy(body.name, "Vg", weight))
-            lean = ElementEnergy(body.name, "EP", "weight", weight, weight)
+            energies.append(Energy(body.name, EnergyKind.GRAVITATIONAL, weight))
+            lean = ElementEnergy(body.name, EnergyKind.POTENTIAL, "weight", weight, weight)
             _stamp_energy(asm, [curve], kin, index, lean)
     for element in model.elements + model.contacts:
         track = Inputs(input_asm, {}, "track")
@@ -268,7 +268,7 @@ def _stamp_body(asm, curve, kin, body, index):
                 asm.add("C", "gyroscopic", ib, ia, -h)
             elif a >= n and b >= n:
                 asm.add("K", "spin", ia, ib, -h)
-    return [Energy(body.name, "T", sp.expand(quad))]
+    return [Energy(body.name, EnergyKind.KINETIC, sp.expand(quad))]
 
 
 def _stamp_energy(asm, groups, kin, index, energy):
@@ -278,7 +278,7 @@ def _stamp_energy(asm, groups, kin, index, energy):
     coords = kin.coordinates_in(energy.expr)
     free = energy.expr.free_symbols
     excitations = [(g, s) for g in groups for s in g.columns if s in free]
-    rates = energy.kind == "ED"
+    rates = energy.kind == EnergyKind.DISSIPATION
     own = [c.qd if rates else c.q for c in coords]
     variables = own + [c.q if rates else c.qd for c in coords] + [s for _, s in excitations]
     hess = hessian(energy.expr, variables)

@@ -23,7 +23,7 @@ import sympy as sp
 
 from railsym.contract import DOF_LABELS
 
-from .blocks import PRELOAD_GEOMETRY, SPEED
+from .blocks import PRELOAD_GEOMETRY, SPEED, EnergyKind
 from .kinematics import latex_names
 
 # The page of templates/equations.tex.j2: A4 landscape, 18 mm margins, 10 pt type.
@@ -490,7 +490,12 @@ def lines(tokens, *, budget, indent=CONTINUATION_WIDTH, max_terms=MAX_TERMS) -> 
 
 
 # -- the document -----------------------------------------------------------------------
-ENERGY_LABELS = {"T": "T", "Vg": "V_g", "EP": "E_P", "ED": "E_D"}
+ENERGY_LABELS = {
+    EnergyKind.KINETIC: "T",
+    EnergyKind.GRAVITATIONAL: "V_g",
+    EnergyKind.POTENTIAL: "E_P",
+    EnergyKind.DISSIPATION: "E_D",
+}
 PRELOAD_LABEL = r"T_0\,d"
 # Estimated widths are within 15 % of pdflatex's (icf37's terms: median +3 %, extremes
 # -3 % and +14 %), hence the margin; an align* line less its label ("T_0 d &= ").

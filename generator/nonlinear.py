@@ -9,21 +9,23 @@ against closed forms.
 
 from __future__ import annotations
 
+from .blocks import EnergyKind
 from .derive import assign_preloads
 from .kinematics import EXACT, JET, BodyKinematics, make_coordinates
 
 
 def element_energies(model):
-    """[(kind, expr)] with kind 'T', 'V' or 'D': every body's and element's exact energy
-    (the elements carrying their static forces, as derive() gives them)."""
+    """(coordinates, [(EnergyKind, expr)]): every body's and element's exact energy,
+    kinetic, potential or dissipation (the elements carrying their static forces, as
+    derive() gives them)."""
     coords = make_coordinates(model)
     assign_preloads(model, BodyKinematics(coords, JET), coords)
     kin = BodyKinematics(coords, EXACT)
-    out = [("T", kin.kinetic_energy(b)) for b in model.bodies]
+    out = [(EnergyKind.KINETIC, kin.kinetic_energy(b)) for b in model.bodies]
     for element in model.elements + model.contacts:
         at_rest = {}
         for excitation in getattr(element, "inputs", list)():
             at_rest[excitation.displacement] = at_rest[excitation.rate] = 0
         for energy in element.energies(kin):
-            out.append(("V" if energy.kind == "EP" else "D", energy.expr.xreplace(at_rest)))
+            out.append((energy.kind, energy.expr.xreplace(at_rest)))
     return coords, out

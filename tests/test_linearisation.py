@@ -47,7 +47,7 @@ def numeric_matrices(name, p, h=2e-3):
     With E = d/dt dT/dqd - dT/dq + dV/dq + dD/dqd and A = d2T/dqd dq:
     M = d2T/dqd2, C = A - A^T + d2V/dq dqd + d2D/dqd2, K = -d2T/dq2 + d2V/dq2 + d2D/dqd dq."""
     from generator import models
-    from generator.blocks import SPEED
+    from generator.blocks import SPEED, EnergyKind
     from generator.nonlinear import element_energies
 
     model = models.build(name)
@@ -72,11 +72,11 @@ def numeric_matrices(name, p, h=2e-3):
         m = len(idx)
         qq, qqd, qdq, qdqd = H[:m, :m], H[:m, m:], H[m:, :m], H[m:, m:]
         at = np.ix_(idx, idx)
-        if kind == "T":
+        if kind == EnergyKind.KINETIC:
             M[at] += qdqd
             C[at] += qdq - qdq.T
             K[at] -= qq
-        elif kind == "V":
+        elif kind == EnergyKind.POTENTIAL:
             C[at] += qqd
             K[at] += qq
         else:
