@@ -313,3 +313,27 @@ def test_the_hertz_springs_and_the_two_point_band_are_the_readmes():
     both = [y for y in shifts if min(points(y)) > 0]
     assert f"from {both[0] * 1e3:.1f} to {both[-1] * 1e3:.1f} mm" in readme
     assert f"over {(both[-1] - both[0]) * 1e3:.1f} mm of shift" in readme
+
+
+def test_a_vehicle_with_other_values_shares_its_contacts_where_it_can():
+    """NonlinearVehicle.with_values (what rigid_track builds a curve's vehicle with):
+    the lateral track springs leave the contact constants alone, so the contacts are
+    shared and the right-hand side is a fresh build's to the last bit; a changed wheel
+    load rebuilds them."""
+    v = vehicle("icf37")
+    two = NonlinearVehicle(v, table=table(), creep="polach", friction=0.4, two_point=True)
+    from railsym.curving.steady import rigid_track_values
+
+    values = rigid_track_values(two.linear)
+    assert values
+    shared = two.with_values(values, source="test")
+    fresh = NonlinearVehicle(
+        two.linear.with_values(values, source="test"), table=table(), creep="polach",
+        friction=0.4, two_point=True,
+    )  # fmt: skip
+    assert shared.contacts is two.contacts
+    x = _state(v, 0.0055, 6)
+    np.testing.assert_array_equal(shared.derivative(x, 30.0), fresh.derivative(x, 30.0))
+    np.testing.assert_array_equal(shared.jacobian(x, 30.0), fresh.jacobian(x, 30.0))
+    heavier = two.with_values({"car_body_mass": 1.1 * v["car_body_mass"]}, source="test")
+    assert heavier.contacts is not two.contacts

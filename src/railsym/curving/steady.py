@@ -95,13 +95,7 @@ def rigid_track(nonlinear):
     lateral = {n: v for n, v in rigid_track_values(vehicle).items() if vehicle[n] != v}
     if not lateral:
         return nonlinear
-    return type(nonlinear)(
-        vehicle.with_values(lateral, source="curving: laterally rigid track"),
-        table=nonlinear.table,
-        creep=nonlinear.law,
-        contact_smoothing=nonlinear.contact_smoothing,
-        two_point=nonlinear.two_point,
-    )
+    return nonlinear.with_values(lateral, source="curving: laterally rigid track")
 
 
 class CurvingProblem:

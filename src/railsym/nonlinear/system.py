@@ -204,19 +204,8 @@ class NonlinearVehicle:
             vehicle = linear_model(vehicle, table)
         self.linear, self.table = vehicle, table
         self.parts = parts = Parts.of(vehicle)
-        sides = parts.flags["side"]
-        shape = parts.constants[:, [1, 2, 3]]
-        hertz = None
-        if table is None:
-            wheels = geometry.knife_edge(shape, sides)
-        elif two_point:
-            _check_two_point(vehicle, parts.constants)
-            wheels, hertz = geometry.two_point(table, sides, parts.constants[:, 4])
-        else:
-            wheels = geometry.from_table(table, sides)
         self.two_point = bool(two_point)
         self.contact_smoothing = float(contact_smoothing)
-        wheels = geometry.smoothed(wheels, self.contact_smoothing)
         law = law_of(creep, friction, surface)
         if not isinstance(law, KalkerLinear) and not np.all(parts.constants[:, 4] > 0):
             raise ParameterError(
@@ -224,13 +213,47 @@ class NonlinearVehicle:
                 "one (its friction limit is mu N)"
             )
         self.law = law
-        self.contacts = Contacts(parts.constants, parts.flags, wheels, law, hertz=hertz)
-        self.n = n = parts.mass.shape[0]
-        self.mass_inverse = np.linalg.inv(parts.mass)
+        self.contacts = self._contacts()
+        self._body(vehicle)
+
+    def _contacts(self):
+        """The contacts: the geometry of the table (or the cone), smoothed, with the law."""
+        parts, table = self.parts, self.table
+        sides = parts.flags["side"]
+        hertz = None
+        if table is None:
+            wheels = geometry.knife_edge(parts.constants[:, [1, 2, 3]], sides)
+        elif self.two_point:
+            _check_two_point(self.linear, parts.constants)
+            wheels, hertz = geometry.two_point(table, sides, parts.constants[:, 4])
+        else:
+            wheels = geometry.from_table(table, sides)
+        wheels = geometry.smoothed(wheels, self.contact_smoothing)
+        return Contacts(parts.constants, parts.flags, wheels, self.law, hertz=hertz)
+
+    def _body(self, vehicle):
+        """The mass, the input maps and the static wheel load of `vehicle`."""
+        self.n = n = self.parts.mass.shape[0]
+        self.mass_inverse = np.linalg.inv(self.parts.mass)
         self._inputs(vehicle)
-        _, jacobian, _ = parts.pose(np.zeros(n))
+        _, jacobian, _ = self.parts.pose(np.zeros(n))
         weight = np.where(self.contacts.gravitational, self.contacts.static_load, 0.0)
         self.static = np.einsum("c,cn->n", weight, jacobian[:, 2, :])
+
+    def with_values(self, values, *, source):
+        """The same contact on the vehicle with `values` {name: value} (its `source`): the
+        contacts (geometry, law, Kalker's coefficients) shared where their constants stay
+        the same (railsym.curving.steady.rigid_track: only lateral track springs change),
+        else rebuilt."""
+        out = object.__new__(type(self))
+        out.linear = self.linear.with_values(values, source=source)
+        out.table, out.two_point, out.law = self.table, self.two_point, self.law
+        out.contact_smoothing = self.contact_smoothing
+        out.parts = Parts.of(out.linear)
+        same = np.array_equal(out.parts.constants, self.parts.constants)
+        out.contacts = self.contacts if same else out._contacts()
+        out._body(out.linear)
+        return out
 
     def _inputs(self, vehicle):
         """The linear maps of the lateral inputs (the vertical ones act in the contacts)."""
