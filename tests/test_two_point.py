@@ -1,7 +1,7 @@
 """Two-point contact (railsym issue 32 item 4): a tread and a flange point on every wheel,
 each the lowest point of its region of the wheel profile, the load shared by the
 penetration of each into the linearised Hertz spring, the flange point resolved in its
-contact plane (generator/wheel_rail.py, contact_plane)."""
+contact plane (generator/wheel_rail.py, two_point_contact)."""
 
 from __future__ import annotations
 

@@ -115,7 +115,7 @@ def two_point_tables(table: ContactTable, *, flange_deg=FLANGE_REGION_DEG):
     from the centre, that lands at a contact angle of `flange_deg` or more (the jump from
     the tread onto the flange root). Where a region has no tangency (its lowest point at
     the split: the region is clear of its rail) the row is marked in valid_{side}. Both
-    points exist at every shift; the rigid contact is the lower of the two."""
+    points exist at every shift; the rigid contact is the one nearer its rail (the smaller gap)."""
     if table.setup.get("roll"):
         raise SetupError("two-point contact reads a level-wheelset table (roll=False)")
     wheels, rails = table.setup["profiles"]
