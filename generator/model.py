@@ -4,7 +4,10 @@ generator.contact). Each file in generator/models/ builds one Model."""
 
 from __future__ import annotations
 
+import textwrap
 from dataclasses import dataclass, field
+from string import Template
+from types import SimpleNamespace
 
 import sympy as sp
 
@@ -20,6 +23,45 @@ from .blocks import (
     Torsion,
 )
 from .contact import WheelRailContact
+
+TABLE_HEADINGS = ("name", "unit", "kind", "symbol")
+
+
+def parameter_table(text, **fill) -> tuple[Parameter, ...]:
+    """Parameters declared as a table, one row a parameter, read against its headings:
+
+        name               unit  kind    symbol
+        semi_wheelbase     m     length  l_W
+            half the bogie wheelbase
+
+    A row is the four columns (the last, `symbol`, the paper's or textbook's in LaTeX, may
+    hold spaces; the others may not); the lines indented under it are its description,
+    joined by single spaces. `$tag` placeholders are filled from `fill` (assemblies that
+    several models share take each model's subscripts so). A parameter's value, and the
+    source of that value or the reason for its estimate, belong to each parameter set
+    (src/railsym/vehicle/parameter_sets/), not to the model."""
+    lines = [line for line in textwrap.dedent(text).splitlines() if line.strip()]
+    if not lines or tuple(lines[0].split()) != TABLE_HEADINGS:
+        raise ValueError(f"a parameter table starts with the headings {' '.join(TABLE_HEADINGS)}")
+    rows = []
+    for line in lines[1:]:
+        line = Template(line).substitute(fill)
+        if line[0].isspace():
+            if not rows:
+                raise ValueError(f"parameter table: a description before any row: {line!r}")
+            rows[-1][1].append(line.strip())
+            continue
+        columns = line.split(None, len(TABLE_HEADINGS) - 1)
+        if len(columns) != len(TABLE_HEADINGS):
+            raise ValueError(f"parameter table: a row has name, unit, kind, symbol: {line!r}")
+        rows.append((columns, []))
+    for (name, *_), description in rows:
+        if not description:
+            raise ValueError(f"parameter table: {name} has no description")
+    return tuple(
+        Parameter(name=name, unit=unit, description=" ".join(text), kind=kind, symbol=symbol)
+        for (name, unit, kind, symbol), text in rows
+    )
 
 
 @dataclass
@@ -46,6 +88,16 @@ class Model:
         p = Parameter(name, unit, description, kind, symbol)
         self.parameters[name] = p
         return p.sym
+
+    def declare(self, table) -> SimpleNamespace:
+        """Declare the parameters of a table (parameter_table), in its order; their symbols
+        by name (`p.semi_wheelbase`)."""
+        return SimpleNamespace(
+            **{
+                p.name: self.parameter(p.name, p.unit, p.description, p.kind, p.symbol)
+                for p in table
+            }
+        )
 
     def derived_quantity(self, name, expr, unit, description, symbol="") -> sp.Symbol:
         """Declare a named quantity computed from parameters (e.g. the axle load)."""

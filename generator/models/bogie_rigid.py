@@ -5,33 +5,37 @@ kinematic wavelength is 2 pi sqrt((r0 l0 / lambda)(1 + a^2 / l0^2)) for equal cr
 coefficients (Wickens).
 """
 
-from ..model import Model
+from ..model import Model, parameter_table
 from .common import wheel_geometry, wheel_pair
+
+PARAMETERS = parameter_table(
+    """
+    name               unit    kind     symbol
+    bogie_mass         kg      mass     m_b
+        mass of frame and both wheelsets
+    bogie_yaw_inertia  kg*m^2  inertia  I_{bz}
+        yaw moment of inertia of frame and both wheelsets
+    semi_wheelbase     m       length   a
+        half the wheelbase
+    """
+)
 
 
 def build() -> Model:
     m = Model(
-        "bogie_rigid",
-        "Rigid two-axle bogie (lateral, yaw)",
-        "Two wheelsets held rigidly in one frame on rigid track.",
+        name="bogie_rigid",
+        title="Rigid two-axle bogie (lateral, yaw)",
+        description="Two wheelsets held rigidly in one frame on rigid track.",
         default_parameter_set="bogie_rigid_textbook",
     )
-    mass = m.parameter("bogie_mass", "kg", "mass of frame and both wheelsets", "mass", "m_b")
-    yaw = m.parameter(
-        "bogie_yaw_inertia",
-        "kg*m^2",
-        "yaw moment of inertia of frame and both wheelsets",
-        "inertia",
-        "I_{bz}",
-    )
-    a = m.parameter("semi_wheelbase", "m", "half the wheelbase", "length", "a")
+    p = m.declare(PARAMETERS)
     wheel = wheel_geometry(m, profiles=False)
     bogie = m.body(
-        "bogie",
-        "bogie",
-        "bogie_frame",
-        mass=mass,
-        inertia=(0, 0, yaw),
+        name="bogie",
+        label="bogie",
+        group="bogie_frame",
+        mass=p.bogie_mass,
+        inertia=(0, 0, p.bogie_yaw_inertia),
         position=(0, 0, wheel.rolling_radius),
         dofs=("y", "yaw"),
     )
@@ -39,7 +43,7 @@ def build() -> Model:
         wheel_pair(
             m,
             bogie,
-            axle_x=sign * a,
+            axle_x=sign * p.semi_wheelbase,
             wheel=wheel,
             gravitational_stiffness=False,
             spin_creep=False,

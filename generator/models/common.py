@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import astuple, dataclass
 
 from ..blocks import CreepCoefficients, TrackSupport
+from ..model import parameter_table
 
 TRACK_LAYERS = ("rail", "pad", "sleeper", "ballast", "subgrade")
 
@@ -20,166 +21,98 @@ class WheelGeometry:
     rail_curvature_depth: object
 
 
-AXIS = {"roll": "x", "pitch": "y", "spin": "y", "yaw": "z"}
-DIRECTION_AXIS = {"longitudinal": "x", "lateral": "y", "vertical": "z"}
 ALL_DOFS = ("y", "z", "roll", "pitch", "yaw")
 SIDES = ((1, "left"), (-1, "right"))
 BOGIES = ((1, "front"), (-1, "rear"))
 AXLES = ((1, "leading"), (-1, "trailing"))
 
 
-def stiffness_and_damping(m, stage, direction, *, text, tag, stiffness=True, damping=True):
-    """Declare `{stage}_{direction}_stiffness` and `_damping` (either may be left out)."""
-    axis = DIRECTION_AXIS[direction]
-    k = (
-        m.parameter(
-            f"{stage}_{direction}_stiffness",
-            "N/m",
-            f"{text} {direction} stiffness",
-            "stiffness",
-            f"k_{{{tag}{axis}}}",
-        )
-        if stiffness
-        else None
-    )
-    c = (
-        m.parameter(
-            f"{stage}_{direction}_damping",
-            "N*s/m",
-            f"{text} {direction} damping",
-            "damping",
-            f"c_{{{tag}{axis}}}",
-        )
-        if damping
-        else None
-    )
-    return k, c
+WHEEL = parameter_table(
+    r"""
+    name                    unit  kind      symbol
+    rolling_radius          m     radius    r_0
+        wheel rolling radius at the centred position
+    contact_half_distance   m     length    l_0
+        half the lateral distance between the two wheel-rail contact points
+    conicity                1     conicity  \lambda
+        equivalent conicity of the wheel tread
+    """
+)
 
+#: What wheel and rail profiles add to the conical tread on a knife-edge rail
+#: (generator.contact_geometry); their cone-on-knife-edge values (switch 0, slope 0, depth 0)
+#: give the cone's model exactly.
+PROFILE = parameter_table(
+    r"""
+    name                   unit  kind               symbol
+    profile_contact_angle  1     switch             s_{\delta}
+        1: the tangent of the contact angle is contact_angle_tangent (wheel and rail
+        profiles); 0: it is the conicity (a conical tread)
+    contact_angle_tangent  1     contact_tangent    t_{\delta p}
+        tangent of the contact angle at the nominal contact, used where
+        profile_contact_angle = 1
+    contact_angle_slope    1/m   contact_curvature  \kappa_{\delta}
+        half the slope of the difference of the tangents of the contact angles (left
+        minus right) against the lateral shift of the level wheelset; 0 for a cone
+    rail_curvature_depth   m     length             d_{r}
+        depth of the rail head's centre of curvature below the nominal contact point
+        (the head's radius of curvature there times the cosine of the contact angle); 0 for
+        a knife edge
+    """
+)
 
-def mass_and_inertia(m, stem, label, tag, *, axes=("roll", "pitch", "yaw"), mass_text=None):
-    """Declare `{stem}_mass` and `{stem}_{axis}_inertia` parameters of one body."""
-    mass = m.parameter(
-        f"{stem}_mass", "kg", mass_text or f"mass of one {label}", "mass", f"m_{{{tag}}}"
-    )
-    inertia = [
-        m.parameter(
-            f"{stem}_{a}_inertia",
-            "kg*m^2",
-            f"{label} {a} moment of inertia",
-            "inertia",
-            f"I_{{{tag}{AXIS[a]}}}",
-        )
-        for a in axes
-    ]
-    return mass, inertia
-
-
-def heights_above_rail(m, entries):
-    """{name: symbol} of `{name}_height` parameters from (name, text, tag) entries."""
-    return {
-        name: m.parameter(
-            f"{name}_height", "m", f"height of the {text} above rail", "height", f"h_{{{tag}}}"
-        )
-        for name, text, tag in entries
-    }
+#: Kalker's linear creep coefficients per wheel, under the names Sharma (2013) and Garg &
+#: Dukkipati (1984) give them.
+CREEP = parameter_table(
+    """
+    name                unit   kind           symbol
+    creep_longitudinal  N      creep_force    f_{33}
+        longitudinal creep coefficient per wheel (Kalker f11; Sharma 2013 / Garg & Dukkipati
+        f33)
+    creep_lateral       N      creep_force    f_{11}
+        lateral creep coefficient per wheel (Kalker f22; Sharma 2013 / Garg & Dukkipati f11)
+    creep_lateral_spin  N*m    creep_moment   f_{12}
+        lateral/spin creep coefficient per wheel (Kalker f23; Sharma 2013 / Garg & Dukkipati
+        f12)
+    creep_spin          N*m^2  creep_moment2  f_{22}
+        spin creep coefficient per wheel (Kalker f33; Sharma 2013 / Garg & Dukkipati f22)
+    """
+)
 
 
 def wheel_geometry(m, *, profiles=True) -> WheelGeometry:
     """Declare the wheel-rail contact parameters (per wheel) and return their symbols;
-    profiles=False leaves out the profile terms (contact_profile_terms), which act only
-    through a wheelset's vertical and roll freedom: the contact is then the cone's."""
-    P = m.parameter
-    r0 = P("rolling_radius", "m", "wheel rolling radius at the centred position", "radius", "r_0")
-    l0 = P(
-        "contact_half_distance",
-        "m",
-        "half the lateral distance between the two wheel-rail contact points",
-        "length",
-        "l_0",
-    )
-    lam = P("conicity", "1", "equivalent conicity of the wheel tread", "conicity", r"\lambda")
-    tangent, slope, radius = contact_profile_terms(m, lam) if profiles else (None, 0, 0)
+    profiles=False leaves out the profile terms (PROFILE), which act only through a
+    wheelset's vertical and roll freedom: the contact is then the cone's."""
+    w = m.declare(WHEEL)
+    tangent, slope, depth = None, 0, 0
+    if profiles:
+        p = m.declare(PROFILE)
+        tangent = m.derived_quantity(
+            "contact_tangent",
+            (1 - p.profile_contact_angle) * w.conicity
+            + p.profile_contact_angle * p.contact_angle_tangent,
+            "1",
+            "tangent of the contact angle the contact geometry uses",
+            r"t_{\delta}",
+        )
+        slope, depth = p.contact_angle_slope, p.rail_curvature_depth
+    c = m.declare(CREEP)
     creep = CreepCoefficients(
-        longitudinal=P(
-            "creep_longitudinal",
-            "N",
-            "longitudinal creep coefficient per wheel (Kalker f11; "
-            "Sharma 2013 / Garg & Dukkipati f33)",
-            "creep_force",
-            "f_{33}",
-        ),
-        lateral=P(
-            "creep_lateral",
-            "N",
-            "lateral creep coefficient per wheel (Kalker f22; Sharma 2013 / Garg & Dukkipati f11)",
-            "creep_force",
-            "f_{11}",
-        ),
-        lateral_spin=P(
-            "creep_lateral_spin",
-            "N*m",
-            "lateral/spin creep coefficient per wheel (Kalker f23; "
-            "Sharma 2013 / Garg & Dukkipati f12)",
-            "creep_moment",
-            "f_{12}",
-        ),
-        spin=P(
-            "creep_spin",
-            "N*m^2",
-            "spin creep coefficient per wheel (Kalker f33; Sharma 2013 / Garg & Dukkipati f22)",
-            "creep_moment2",
-            "f_{22}",
-        ),
+        longitudinal=c.creep_longitudinal,
+        lateral=c.creep_lateral,
+        lateral_spin=c.creep_lateral_spin,
+        spin=c.creep_spin,
     )
-    return WheelGeometry(r0, l0, lam, creep, tangent, slope, radius)
-
-
-def contact_profile_terms(m, conicity):
-    """Declare what wheel and rail profiles add to the conical tread on a knife-edge rail
-    (generator.contact_geometry); their cone-on-knife-edge values (switch 0, slope 0,
-    depth 0) give the cone's model exactly. Returns the tangent of the contact angle the
-    geometry uses, the contact-angle slope and the rail head radius."""
-    P = m.parameter
-    switch = P(
-        "profile_contact_angle",
-        "1",
-        "1: the tangent of the contact angle is contact_angle_tangent (wheel and rail "
-        "profiles); 0: it is the conicity (a conical tread)",
-        "switch",
-        r"s_{\delta}",
+    return WheelGeometry(
+        rolling_radius=w.rolling_radius,
+        contact_half_distance=w.contact_half_distance,
+        conicity=w.conicity,
+        creep=creep,
+        contact_angle_tangent=tangent,
+        contact_angle_slope=slope,
+        rail_curvature_depth=depth,
     )
-    tangent = P(
-        "contact_angle_tangent",
-        "1",
-        "tangent of the contact angle at the nominal contact, used where profile_contact_angle = 1",
-        "contact_tangent",
-        r"t_{\delta p}",
-    )
-    used = m.derived_quantity(
-        "contact_tangent",
-        (1 - switch) * conicity + switch * tangent,
-        "1",
-        "tangent of the contact angle the contact geometry uses",
-        r"t_{\delta}",
-    )
-    slope = P(
-        "contact_angle_slope",
-        "1/m",
-        "half the slope of the difference of the tangents of the contact angles (left "
-        "minus right) against the lateral shift of the level wheelset; 0 for a cone",
-        "contact_curvature",
-        r"\kappa_{\delta}",
-    )
-    depth = P(
-        "rail_curvature_depth",
-        "m",
-        "depth of the rail head's centre of curvature below the nominal contact point "
-        "(the head's radius of curvature there times the cosine of the contact angle); "
-        "0 for a knife edge",
-        "length",
-        "d_{r}",
-    )
-    return used, slope, depth
 
 
 def layered_track(m) -> TrackSupport:
@@ -246,6 +179,66 @@ def wheel_pair(
         )
 
 
+@dataclass(frozen=True)
+class CarOutline:
+    """The car body's outline [m] and where its figures come from (it enters no equation:
+    the runtime checks points on the body against it, and drawings show it)."""
+
+    length: float
+    width: float
+    top_above_rail: float
+    source: str
+
+
+#: The parameters every two-bogie coach declares, `$car_body`, `$bogie_frame` and
+#: `$wheelset` standing for the model's subscripts of each body group (TwoBogieCoach.tags).
+COACH = r"""
+    name                        unit     kind          symbol
+    gravitational_acceleration  m/s^2    acceleration  g
+        acceleration due to gravity
+    preload_geometry            1        switch        \epsilon_{p}
+        1: the stiffness the static loads create in the suspension (preload geometry) is in
+        the model; 0: it is left out
+    car_body_mass               kg       mass          m_{$car_body}
+        $car_body_mass
+    car_body_roll_inertia       kg*m^2   inertia       I_{${car_body}x}
+        car body roll moment of inertia
+    car_body_pitch_inertia      kg*m^2   inertia       I_{${car_body}y}
+        car body pitch moment of inertia
+    car_body_yaw_inertia        kg*m^2   inertia       I_{${car_body}z}
+        car body yaw moment of inertia
+    $bolster_rows
+    bogie_frame_mass            kg       mass          m_{$bogie_frame}
+        mass of one bogie frame
+    bogie_frame_roll_inertia    kg*m^2   inertia       I_{${bogie_frame}x}
+        bogie frame roll moment of inertia
+    bogie_frame_pitch_inertia   kg*m^2   inertia       I_{${bogie_frame}y}
+        bogie frame pitch moment of inertia
+    bogie_frame_yaw_inertia     kg*m^2   inertia       I_{${bogie_frame}z}
+        bogie frame yaw moment of inertia
+    wheelset_mass               kg       mass          m_{$wheelset}
+        mass of one wheelset
+    wheelset_roll_inertia       kg*m^2   inertia       I_{${wheelset}x}
+        wheelset roll moment of inertia
+    wheelset_spin_inertia       kg*m^2   inertia       I_{${wheelset}y}
+        wheelset spin moment of inertia
+    wheelset_yaw_inertia        kg*m^2   inertia       I_{${wheelset}z}
+        wheelset yaw moment of inertia
+    semi_bogie_centre_distance  m        length        l_B
+        half the distance between bogie centres
+    semi_wheelbase              m        length        l_W
+        half the bogie wheelbase
+"""
+
+#: A bolster's rows of COACH (`$bolster`: its subscript), for coaches with bolsters.
+BOLSTER = """
+    bolster_mass                kg       mass          m_{$bolster}
+        mass of one bolster
+    bolster_roll_inertia        kg*m^2   inertia       I_{${bolster}x}
+        bolster roll moment of inertia
+"""
+
+
 @dataclass
 class Coach:
     """The bodies of a two-bogie coach and where they are; the model adds its suspension."""
@@ -259,91 +252,64 @@ class Coach:
     axle_load: object  # symbol of the derived static axle load (both wheels)
     heights: dict  # name -> symbol of the `{name}_height` parameters
 
-
-def two_bogie_coach(
-    m, *, tags, heights, bolsters=False, car_mass_text="car body mass", car_outline=()
-):
-    """Declare the bodies of a two-bogie coach and their parameters: car body (5 DoF),
-    optionally two bolsters (y, z, roll), two bogie frames (5 DoF) and four spinning
-    wheelsets (y, z, roll, yaw), numbered in that order as Sharma (2013) numbers them.
-    `tags` are the paper's subscripts per group; `heights` are (name, text, tag) entries
-    of heights above rail, which must include the c.g. of every body group. `car_outline`
-    is the car body's (length, width, top above rail [m], source), for the runtime's
-    checks of points on it and for drawings."""
-    g = _gravity_and_preload(m)
-    masses = _body_masses(m, tags, bolsters=bolsters, car_mass_text=car_mass_text)
-    half_distance = m.parameter(
-        "semi_bogie_centre_distance",
-        "m",
-        "half the distance between bogie centres",
-        "length",
-        "l_B",
-    )
-    semi_wheelbase = m.parameter("semi_wheelbase", "m", "half the bogie wheelbase", "length", "l_W")
-    wheel = wheel_geometry(m)
-    h = heights_above_rail(m, heights)
-    axle_load = _axle_load(m, g, masses)
-    car_mass, car_inertia = masses["car_body"]
-    car = m.body(
-        "car_body",
-        "car body",
-        "car_body",
-        mass=car_mass,
-        inertia=car_inertia,
-        position=(0, 0, h["car_body_cg"]),
-        dofs=ALL_DOFS,
-        outline=tuple(car_outline),
-    )
-    xs = {bogie: sign * half_distance for sign, bogie in BOGIES}
-    coach = Coach(car, {}, {}, [], xs, wheel, axle_load, h)
-    _bogie_bodies(m, coach, masses, semi_wheelbase)
-    return coach
+    def wheel_rail_contacts(self, m, *, track):
+        """Each wheelset's two wheel-rail contacts, carrying half the axle load each, on
+        `track` (a TrackSupport)."""
+        for _, x, ws in self.wheelsets:
+            wheel_pair(
+                m, ws, axle_x=x, wheel=self.wheel, wheel_load=self.axle_load / 2, track=track
+            )
 
 
-def _gravity_and_preload(m):
-    """Declare g (the model's gravity) and the switch of the preload geometry; returns g."""
-    g = m.parameter(
-        "gravitational_acceleration", "m/s^2", "acceleration due to gravity", "acceleration", "g"
-    )
-    m.gravity = g
-    m.parameter(
-        "preload_geometry",
-        "1",
-        "1: the stiffness the static loads create in the "
-        "suspension (preload geometry) is in the model; 0: it is left out",
-        "switch",
-        r"\epsilon_{p}",
-    )
-    return g
+@dataclass(frozen=True)
+class TwoBogieCoach:
+    """A two-bogie coach's bodies and their parameters: car body (5 DoF), optionally two
+    bolsters (y, z, roll), two bogie frames (5 DoF) and four spinning wheelsets (y, z, roll,
+    yaw), numbered in that order as Sharma (2013) numbers them; `declare` adds them to a
+    model (the model adds its suspension)."""
 
+    #: the paper's subscript of each body group: car_body, bogie_frame, wheelset (and
+    #: bolster, with bolsters)
+    tags: dict
+    #: a parameter table (generator.model.parameter_table) of `{name}_height` parameters,
+    #: heights above rail, which must include car_body_cg, bogie_frame_cg (and bolster_cg)
+    heights: tuple
+    car_outline: CarOutline
+    bolsters: bool = False
+    car_body_mass: str = "car body mass"  # the car body mass's description
 
-def _body_masses(m, tags, *, bolsters, car_mass_text):
-    """{group: (mass, inertias)} of the coach's body groups ('bolster' only with
-    bolsters, its inertia the roll one alone)."""
-    masses = {
-        "car_body": mass_and_inertia(
-            m, "car_body", "car body", tags["car_body"], mass_text=car_mass_text
+    def declare(self, m) -> Coach:
+        table = COACH.replace("    $bolster_rows\n", BOLSTER if self.bolsters else "")
+        p = m.declare(parameter_table(table, car_body_mass=self.car_body_mass, **self.tags))
+        m.gravity = p.gravitational_acceleration
+        wheel = wheel_geometry(m)
+        h = m.declare(self.heights)
+        heights = {name.removesuffix("_height"): sym for name, sym in vars(h).items()}
+        car = m.body(
+            name="car_body",
+            label="car body",
+            group="car_body",
+            mass=p.car_body_mass,
+            inertia=(p.car_body_roll_inertia, p.car_body_pitch_inertia, p.car_body_yaw_inertia),
+            position=(0, 0, heights["car_body_cg"]),
+            dofs=ALL_DOFS,
+            outline=astuple(self.car_outline),
         )
-    }
-    if bolsters:
-        masses["bolster"] = mass_and_inertia(
-            m, "bolster", "bolster", tags["bolster"], axes=("roll",)
-        )
-    masses["bogie_frame"] = mass_and_inertia(m, "bogie_frame", "bogie frame", tags["bogie_frame"])
-    masses["wheelset"] = mass_and_inertia(
-        m, "wheelset", "wheelset", tags["wheelset"], axes=("roll", "spin", "yaw")
-    )
-    return masses
+        xs = {bogie: sign * p.semi_bogie_centre_distance for sign, bogie in BOGIES}
+        coach = Coach(car, {}, {}, [], xs, wheel, _axle_load(m, p, self.bolsters), heights)
+        if self.bolsters:
+            _bolsters(m, coach, p)
+        _frames_and_wheelsets(m, coach, p)
+        return coach
 
 
-def _axle_load(m, g, masses):
+def _axle_load(m, p, bolsters):
     """Declare the static axle load: the share of the sprung bodies and the wheelset."""
-    bolsters = "bolster" in masses
-    sprung = masses["car_body"][0] / 4 + masses["bogie_frame"][0] / 2
-    sprung += masses["bolster"][0] / 2 if bolsters else 0
+    sprung = p.car_body_mass / 4 + p.bogie_frame_mass / 2
+    sprung += p.bolster_mass / 2 if bolsters else 0
     return m.derived_quantity(
         "axle_load",
-        g * (sprung + masses["wheelset"][0]),
+        p.gravitational_acceleration * (sprung + p.wheelset_mass),
         "N",
         "static axle load: a quarter of the car body, half a "
         + ("bolster and half a " if bolsters else "")
@@ -352,52 +318,47 @@ def _axle_load(m, g, masses):
     )
 
 
-def _bogie_bodies(m, coach, masses, semi_wheelbase):
-    """Declare the bolsters (if any), then the bogie frames, then the wheelsets."""
-    h, wheel = coach.heights, coach.wheel
-    if "bolster" in masses:
-        bolster_mass, (bolster_roll,) = masses["bolster"]
-        for bogie, x in coach.bogie_x.items():
-            coach.bolsters[bogie] = m.body(
-                f"{bogie}_bolster",
-                f"{bogie} bolster",
-                "bolster",
-                mass=bolster_mass,
-                inertia=(bolster_roll, 0, 0),
-                position=(x, 0, h["bolster_cg"]),
-                dofs=("y", "z", "roll"),
-            )
-    frame_mass, frame_inertia = masses["bogie_frame"]
+def _bolsters(m, coach, p):
+    for bogie, x in coach.bogie_x.items():
+        coach.bolsters[bogie] = m.body(
+            name=f"{bogie}_bolster",
+            label=f"{bogie} bolster",
+            group="bolster",
+            mass=p.bolster_mass,
+            inertia=(p.bolster_roll_inertia, 0, 0),
+            position=(x, 0, coach.heights["bolster_cg"]),
+            dofs=("y", "z", "roll"),
+        )
+
+
+def _frames_and_wheelsets(m, coach, p):
+    """The bogie frames, then the wheelsets (front bogie first, leading axle first)."""
     for bogie, x in coach.bogie_x.items():
         coach.frames[bogie] = m.body(
-            f"{bogie}_bogie_frame",
-            f"{bogie} bogie frame",
-            "bogie_frame",
-            mass=frame_mass,
-            inertia=frame_inertia,
-            position=(x, 0, h["bogie_frame_cg"]),
+            name=f"{bogie}_bogie_frame",
+            label=f"{bogie} bogie frame",
+            group="bogie_frame",
+            mass=p.bogie_frame_mass,
+            inertia=(
+                p.bogie_frame_roll_inertia,
+                p.bogie_frame_pitch_inertia,
+                p.bogie_frame_yaw_inertia,
+            ),
+            position=(x, 0, coach.heights["bogie_frame_cg"]),
             dofs=ALL_DOFS,
         )
-    ws_mass, ws_inertia = masses["wheelset"]
+    r0 = coach.wheel.rolling_radius
     for bogie, xb in coach.bogie_x.items():
         for axle_sign, axle in AXLES:
-            x = xb + axle_sign * semi_wheelbase
+            x = xb + axle_sign * p.semi_wheelbase
             ws = m.body(
-                f"{bogie}_{axle}_wheelset",
-                f"{bogie} bogie {axle} wheelset",
-                "wheelset",
-                mass=ws_mass,
-                inertia=ws_inertia,
-                position=(x, 0, wheel.rolling_radius),
+                name=f"{bogie}_{axle}_wheelset",
+                label=f"{bogie} bogie {axle} wheelset",
+                group="wheelset",
+                mass=p.wheelset_mass,
+                inertia=(p.wheelset_roll_inertia, p.wheelset_spin_inertia, p.wheelset_yaw_inertia),
+                position=(x, 0, r0),
                 dofs=("y", "z", "roll", "yaw"),
-                spin_radius=wheel.rolling_radius,
+                spin_radius=r0,
             )
             coach.wheelsets.append((bogie, x, ws))
-
-
-def element(m, name, a, b, *, at, direction, stiffness_damping, stage):
-    """A spring-damper from a (stiffness, damping) pair (either may be None)."""
-    stiffness, damping = stiffness_damping
-    return m.spring_damper(
-        name, a, b, at=at, direction=direction, stiffness=stiffness, damping=damping, stage=stage
-    )

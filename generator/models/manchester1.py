@@ -10,13 +10,79 @@ lateral track element. Data: the parameter set manchester1_passenger (Iwnicki 19
 bogie at +x, in the direction of travel.
 """
 
-from functools import partial
-
 from ..blocks import TrackSupport
-from ..model import Model
-from .common import DIRECTION_AXIS, SIDES, stiffness_and_damping, two_bogie_coach, wheel_pair
+from ..model import Model, parameter_table
+from .common import SIDES, CarOutline, TwoBogieCoach
 
-DIRECTIONS = ("longitudinal", "lateral", "vertical")
+COACH = TwoBogieCoach(
+    tags={"car_body": "c", "bogie_frame": "b", "wheelset": "w"},
+    heights=parameter_table(
+        """
+        name                         unit  kind    symbol
+        car_body_cg_height           m     height  h_{c}
+            height of the car body centre of gravity above rail
+        secondary_suspension_height  m     height  h_{s}
+            height of the secondary suspension above rail
+        bogie_frame_cg_height        m     height  h_{b}
+            height of the bogie frame centre of gravity above rail
+        primary_suspension_height    m     height  h_{p}
+            height of the primary suspension above rail
+        """
+    ),
+    car_outline=CarOutline(
+        length=23.0,
+        width=2.8,
+        top_above_rail=3.9,
+        source="estimated: the benchmark publishes no body dimensions; a 19 m bogie-centre "
+        "passenger coach of British Mk 3 size (23 m x 2.74 m, about 3.9 m above rail). "
+        "The published inertias read as a uniform box give 27 m x 2.8 m, an upper "
+        "bound, since a shell carries its mass at its walls",
+    ),
+)
+
+#: Per axle box (primary) and per bogie side (secondary) one spring-damper in each
+#: direction, `{stage}_{direction}_stiffness` and `_damping`; the secondary has no
+#: longitudinal damper.
+SUSPENSION = parameter_table(
+    r"""
+    name                            unit     kind       symbol
+    secondary_lateral_semi_spacing  m        length     d_s
+        lateral semi-spacing of the secondary springs and dampers
+    primary_lateral_semi_spacing    m        length     d_p
+        lateral semi-spacing of the primary springs and dampers (axle boxes)
+    primary_longitudinal_stiffness  N/m      stiffness  k_{px}
+        primary, per axle box (2 per wheelset): longitudinal stiffness
+    primary_longitudinal_damping    N*s/m    damping    c_{px}
+        primary, per axle box (2 per wheelset): longitudinal damping
+    primary_lateral_stiffness       N/m      stiffness  k_{py}
+        primary, per axle box (2 per wheelset): lateral stiffness
+    primary_lateral_damping         N*s/m    damping    c_{py}
+        primary, per axle box (2 per wheelset): lateral damping
+    primary_vertical_stiffness      N/m      stiffness  k_{pz}
+        primary, per axle box (2 per wheelset): vertical stiffness
+    primary_vertical_damping        N*s/m    damping    c_{pz}
+        primary, per axle box (2 per wheelset): vertical damping
+    secondary_longitudinal_stiffness N/m     stiffness  k_{sx}
+        secondary, per bogie side (2 per bogie): longitudinal stiffness
+    secondary_lateral_stiffness     N/m      stiffness  k_{sy}
+        secondary, per bogie side (2 per bogie): lateral stiffness
+    secondary_lateral_damping       N*s/m    damping    c_{sy}
+        secondary, per bogie side (2 per bogie): lateral damping
+    secondary_vertical_stiffness    N/m      stiffness  k_{sz}
+        secondary, per bogie side (2 per bogie): vertical stiffness
+    secondary_vertical_damping      N*s/m    damping    c_{sz}
+        secondary, per bogie side (2 per bogie): vertical damping
+    secondary_yaw_stiffness         N*m/rad  stiffness  k_{s\psi}
+        secondary yaw (bending) stiffness between car body and bogie frame, per bogie
+    anti_roll_stiffness             N*m/rad  stiffness  k_{\phi}
+        anti-roll bar roll stiffness between car body and bogie frame, per bogie
+    rail_support_stiffness          N/m      track_stiffness  k_r
+        vertical stiffness under each wheel's rail head (large: stands in for the
+        benchmark's rigid track)
+    """
+)
+
+DIRECTIONS = {"longitudinal": "x", "lateral": "y", "vertical": "z"}
 
 
 def build() -> Model:
@@ -30,133 +96,60 @@ def build() -> Model:
         "for Rail Vehicle Simulation, VSD 30 (1998) 295-313).",
         default_parameter_set="manchester1_passenger",
     )
-    coach = _coach(m)
-    P = m.parameter
-    t_s = P(
-        "secondary_lateral_semi_spacing",
-        "m",
-        "lateral semi-spacing of the secondary springs and dampers",
-        "length",
-        "d_s",
-    )
-    t_p = P(
-        "primary_lateral_semi_spacing",
-        "m",
-        "lateral semi-spacing of the primary springs and dampers (axle boxes)",
-        "length",
-        "d_p",
-    )
-    kc = partial(stiffness_and_damping, m)
-    primary = {
-        d: kc("primary", d, text="primary, per axle box (2 per wheelset):", tag="p")
-        for d in DIRECTIONS
-    }
-    secondary = {
-        d: kc(
-            "secondary",
-            d,
-            text="secondary, per bogie side (2 per bogie):",
-            tag="s",
-            damping=(d != "longitudinal"),
-        )
-        for d in DIRECTIONS
-    }
-    _secondary_suspension(m, coach, t_s, secondary)
-    _primary_suspension(m, coach, t_p, primary)
+    coach = COACH.declare(m)
+    p = m.declare(SUSPENSION)
+    _secondary_suspension(m, coach, p)
+    _primary_suspension(m, coach, p)
+    coach.wheel_rail_contacts(m, track=TrackSupport(vertical_stiffness=[p.rail_support_stiffness]))
     return m
 
 
-def _coach(m):
-    """The coach's bodies (no bolsters), with the benchmark's subscripts and heights."""
-    return two_bogie_coach(
-        m,
-        tags={"car_body": "c", "bogie_frame": "b", "wheelset": "w"},
-        heights=(
-            ("car_body_cg", "car body centre of gravity", "c"),
-            ("secondary_suspension", "secondary suspension", "s"),
-            ("bogie_frame_cg", "bogie frame centre of gravity", "b"),
-            ("primary_suspension", "primary suspension", "p"),
-        ),
-        car_outline=(
-            23.0,
-            2.8,
-            3.9,
-            "estimated: the benchmark publishes no body dimensions; a 19 m bogie-centre "
-            "passenger coach of British Mk 3 size (23 m x 2.74 m, about 3.9 m above rail). "
-            "The published inertias read as a uniform box give 27 m x 2.8 m, an upper "
-            "bound, since a shell carries its mass at its walls",
-        ),
-    )
-
-
-def _secondary_suspension(m, coach, semi_spacing, secondary):
+def _secondary_suspension(m, coach, p):
     """Per bogie side a spring-damper in each direction between car body and frame, and
     per bogie the secondary yaw (bending) stiffness and the anti-roll bar."""
-    P = m.parameter
-    yaw_stiffness = P(
-        "secondary_yaw_stiffness",
-        "N*m/rad",
-        "secondary yaw (bending) stiffness between car body and bogie frame, per bogie",
-        "stiffness",
-        r"k_{s\psi}",
-    )
-    anti_roll = P(
-        "anti_roll_stiffness",
-        "N*m/rad",
-        "anti-roll bar roll stiffness between car body and bogie frame, per bogie",
-        "stiffness",
-        r"k_{\phi}",
-    )
-    car = coach.car
     for bogie, xb in coach.bogie_x.items():
-        fr = coach.frames[bogie]
+        frame = coach.frames[bogie]
         for s, side in SIDES:
-            at = (xb, s * semi_spacing, coach.heights["secondary_suspension"])
-            _dead_loads(m, f"{bogie}_secondary_{side}", (car, fr), at, secondary, stage="secondary")
+            at = (xb, s * p.secondary_lateral_semi_spacing, coach.heights["secondary_suspension"])
+            _dead_loads(m, f"{bogie}_secondary_{side}", (coach.car, frame), at, p, "secondary")
         m.torsion(
-            f"{bogie}_secondary_yaw",
-            car,
-            fr,
+            name=f"{bogie}_secondary_yaw",
+            body_a=coach.car,
+            body_b=frame,
             dof="yaw",
-            stiffness=yaw_stiffness,
+            stiffness=p.secondary_yaw_stiffness,
             stage="secondary",
         )
         m.torsion(
-            f"{bogie}_anti_roll_bar", car, fr, dof="roll", stiffness=anti_roll, stage="secondary"
+            name=f"{bogie}_anti_roll_bar",
+            body_a=coach.car,
+            body_b=frame,
+            dof="roll",
+            stiffness=p.anti_roll_stiffness,
+            stage="secondary",
         )
 
 
-def _primary_suspension(m, coach, semi_spacing, primary):
-    """Per axle box a spring-damper in each direction between frame and wheelset, and each
-    wheelset's two wheel-rail contacts on a stiff vertical support (the rigid track)."""
-    rail = m.parameter(
-        "rail_support_stiffness",
-        "N/m",
-        "vertical stiffness under each wheel's rail head "
-        "(large: stands in for the benchmark's rigid track)",
-        "track_stiffness",
-        "k_r",
-    )
-    track = TrackSupport(vertical_stiffness=[rail])
+def _primary_suspension(m, coach, p):
+    """Per axle box a spring-damper in each direction between frame and wheelset."""
     for bogie, x, ws in coach.wheelsets:
-        fr = coach.frames[bogie]
         for s, side in SIDES:
-            at = (x, s * semi_spacing, coach.heights["primary_suspension"])
-            _dead_loads(m, f"{ws.name}.primary_{side}", (fr, ws), at, primary, stage="primary")
-        wheel_pair(m, ws, axle_x=x, wheel=coach.wheel, wheel_load=coach.axle_load / 2, track=track)
+            at = (x, s * p.primary_lateral_semi_spacing, coach.heights["primary_suspension"])
+            _dead_loads(m, f"{ws.name}.primary_{side}", (coach.frames[bogie], ws), at, p, "primary")
 
 
-def _dead_loads(m, name, bodies, at, elements, *, stage):
-    """One spring-damper `{name}_{direction}` per direction of `elements` at `at`, each
-    with a fixed line of action."""
-    for direction, (k, c) in elements.items():
+def _dead_loads(m, name, bodies, at, p, stage):
+    """One spring-damper `{name}_{direction}` per direction at `at`, each with a fixed line
+    of action, its rates `{stage}_{direction}_stiffness` and `_damping` (where declared)."""
+    for direction, axis in DIRECTIONS.items():
         m.spring_damper(
-            f"{name}_{direction}",
-            *bodies,
+            name=f"{name}_{direction}",
+            body_a=bodies[0],
+            body_b=bodies[1],
             at=at,
-            direction=DIRECTION_AXIS[direction],
-            stiffness=k,
-            damping=c,
+            direction=axis,
+            stiffness=getattr(p, f"{stage}_{direction}_stiffness"),
+            damping=getattr(p, f"{stage}_{direction}_damping", None),
             stage=stage,
             line_of_action="ground",
         )

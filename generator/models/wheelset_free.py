@@ -6,31 +6,38 @@ axle load does not enter the linear model (no gravitational stiffness); the nonl
 vehicle's saturating creep laws take their friction limit mu N from it.
 """
 
-from ..model import Model
+from ..model import Model, parameter_table
 from .common import wheel_geometry, wheel_pair
+
+PARAMETERS = parameter_table(
+    """
+    name                  unit    kind     symbol
+    wheelset_mass         kg      mass     m_w
+        wheelset mass
+    wheelset_yaw_inertia  kg*m^2  inertia  I_{wz}
+        wheelset yaw moment of inertia
+    axle_load             N       load     W
+        total vertical load on the axle (both wheels)
+    """
+)
 
 
 def build() -> Model:
     m = Model(
-        "wheelset_free",
-        "Free wheelset (lateral, yaw)",
-        "A single wheelset on rigid track, no restraint: Klingel's kinematic oscillation.",
+        name="wheelset_free",
+        title="Free wheelset (lateral, yaw)",
+        description="A single wheelset on rigid track, no restraint: Klingel's kinematic "
+        "oscillation.",
         default_parameter_set="wheelset_textbook",
     )
-    mass = m.parameter("wheelset_mass", "kg", "wheelset mass", "mass", "m_w")
-    yaw = m.parameter(
-        "wheelset_yaw_inertia", "kg*m^2", "wheelset yaw moment of inertia", "inertia", "I_{wz}"
-    )
-    load = m.parameter(
-        "axle_load", "N", "total vertical load on the axle (both wheels)", "load", "W"
-    )
+    p = m.declare(PARAMETERS)
     wheel = wheel_geometry(m, profiles=False)
     ws = m.body(
-        "wheelset",
-        "wheelset",
-        "wheelset",
-        mass=mass,
-        inertia=(0, 0, yaw),
+        name="wheelset",
+        label="wheelset",
+        group="wheelset",
+        mass=p.wheelset_mass,
+        inertia=(0, 0, p.wheelset_yaw_inertia),
         position=(0, 0, wheel.rolling_radius),
         dofs=("y", "yaw"),
     )
@@ -39,7 +46,7 @@ def build() -> Model:
         ws,
         axle_x=0,
         wheel=wheel,
-        wheel_load=load / 2,
+        wheel_load=p.axle_load / 2,
         gravitational_stiffness=False,
         spin_creep=False,
     )
