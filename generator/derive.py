@@ -98,8 +98,10 @@ def split_powers(expr, symbol=SPEED):
     return {p: c for p, c in out.items() if c != 0}
 
 
-class _Assembler:
-    """Accumulates per-source global matrices from element stamps."""
+class Assembler:
+    """The global matrices (or input maps) being stamped, one block of entries per matrix
+    and source ('M', 'inertia'; 'K', 'creep'; ...); `terms` splits them into coefficient
+    Terms of the powers of V."""
 
     def __init__(self, n):
         self.n = n
@@ -154,26 +156,28 @@ CURVE_ORDER = [
 
 
 def derive(model) -> Derivation:
-    """Derive the linear equations of motion of `model`."""
+    """Derive the linear equations of motion of `model`: each body's kinetic energy, each
+    element's energies and each contact's creep force, through lagrange_linear."""
     coords = make_coordinates(model)
     stations = frames.stations(model)
     kin = BodyKinematics(coords, JET, stations)
     index = {c.q: c.index for c in coords} | {c.qd: c.index for c in coords}
     n = len(coords)
-    asm, input_asm, curve_asm = _Assembler(n), _Assembler(n), _Assembler(n)
-    energies, inputs, creep_forces, input_points = [], [], [], []
+    asm, input_asm, curve_asm = Assembler(n), Assembler(n), Assembler(n)
     curve = Inputs(curve_asm, {})
     curve_inputs = [i for s in stations.values() for i in s.inputs]
     for k, i in enumerate(curve_inputs):
         curve.columns[i.displacement] = curve.columns[i.rate] = k
     preloads = assign_preloads(model, BodyKinematics(coords, JET), coords)
-    for body in model.bodies:
-        energies += _stamp_body(asm, curve, kin, body, index)
-        if model.gravity is not None:
-            weight = body.mass * model.gravity * kin.centre(body)[2]
-            energies.append(Energy(body.name, EnergyKind.GRAVITATIONAL, weight))
+    T2 = [(body, kin.kinetic_energy(body)) for body in model.bodies]
+    weights = {}
+    V2, D2 = [], []
+    if model.gravity is not None:
+        for body in model.bodies:
+            weights[body.name] = weight = body.mass * model.gravity * kin.centre(body)[2]
             lean = ElementEnergy(body.name, EnergyKind.POTENTIAL, "weight", weight, weight)
-            _stamp_energy(asm, [curve], kin, index, lean)
+            V2.append((lean, [curve]))
+    inputs, input_points, element_energies = [], [], []
     for element in model.elements + model.contacts:
         track = Inputs(input_asm, {}, "track")
         for excitation in getattr(element, "inputs", list)():
@@ -181,20 +185,25 @@ def derive(model) -> Derivation:
             inputs.append(excitation)
             input_points.append(tuple(sp.sympify(v) for v in element.rail_point))
         for energy in element.energies(kin):
-            _stamp_energy(asm, [track, curve], kin, index, energy)
-            energies.append(Energy(energy.element, energy.kind, energy.printable, energy.source))
-    for contact in model.contacts:
-        local, force = contact.creep_force(kin)
-        _stamp_creep(asm, curve, index, local, force)
-        creep_forces.append((contact.name, [index[c.q] for c in local], force))
+            (D2 if energy.kind == EnergyKind.DISSIPATION else V2).append((energy, [track, curve]))
+            element_energies.append(
+                Energy(energy.element, energy.kind, energy.printable, energy.source)
+            )
+    Q = [(contact.name, *contact.creep_force(kin)) for contact in model.contacts]
+    kinetic = lagrange_linear(T2, V2, D2, Q=Q, into=Linearisation(asm, curve, kin, index))
+    energies = []
+    for body in model.bodies:
+        energies.append(Energy(body.name, EnergyKind.KINETIC, kinetic[body.name]))
+        if body.name in weights:
+            energies.append(Energy(body.name, EnergyKind.GRAVITATIONAL, weights[body.name]))
     return Derivation(
         model,
         coords,
         asm.terms(TERM_ORDER),
         [(i.name, i.description) for i in inputs],
         input_asm.terms(TERM_ORDER),
-        energies,
-        creep_forces,
+        energies + element_energies,
+        [(name, [index[c.q] for c in local], force) for name, local, force in Q],
         preloads,
         input_points,
         [(i.name, i.description) for i in curve_inputs],
@@ -204,11 +213,48 @@ def derive(model) -> Derivation:
 
 
 @dataclass
+class Linearisation:
+    """Where lagrange_linear stamps: the matrices, the curve input map, the kinematics the
+    energies are written in and {q or qd symbol: coordinate index}."""
+
+    asm: Assembler
+    curve: Inputs
+    kin: BodyKinematics
+    index: dict
+
+
+def lagrange_linear(T2, V2, D2, *, Q, into: Linearisation) -> dict:
+    """Lagrange's equations for small motions about rest, from the energies' second-order
+    parts (the module docstring's equation):
+
+        M = d2T/dqd2,   C = d2D/dqd2 + (N - N'),   K = d2V/dq2 - d2T/dq2,
+        N = d2T/dqd dq (gyroscopic),   Q(q, qd) linear: K -= dQ/dq, C -= dQ/dqd,
+
+    d2T/dq2 being the spin stiffness of a spinning wheelset. Each Hessian is taken on its
+    body's or element's own few coordinates and stamped into `into` (with its cross terms
+    with the track and curve inputs: the input maps).
+
+    T2: [(body, its kinetic energy)]; V2, D2: [(ElementEnergy, the Inputs it may depend
+    on)] of the potential energies and the dissipation functions; Q: [(contact name, its
+    coordinates, its creep force on them)]. Returns {body name: the second-order part of
+    its kinetic energy}, for people to read."""
+    kinetic = {
+        body.name: _stamp_kinetic(into.asm, into.curve, into.kin, body, energy, into.index)
+        for body, energy in T2
+    }
+    for energy, groups in V2 + D2:
+        stamp_energy(into.asm, groups, into.kin, into.index, energy)
+    for _, local, force in Q:
+        _stamp_creep(into.asm, into.curve, into.index, local, force)
+    return kinetic
+
+
+@dataclass
 class Inputs:
     """An input map being assembled: its assembler and {input symbol: column} (an input's
     displacement and rate share a column)."""
 
-    asm: _Assembler
+    asm: Assembler
     columns: dict
     #: the source its terms are filed under ('track'), or None: the energy's own source
     source: str | None = None
@@ -234,13 +280,13 @@ def assign_preloads(model, kin, coords):
     return list(force.items())
 
 
-def _stamp_body(asm, curve, kin, body, index):
-    """Mass, gyroscopic and spin-stiffness terms from the second-order part of T, and its
-    terms with the curve inputs (generator.frames): the centrifugal force and the
-    precession of a spinning wheelset (-dT/dq), and d/dt dT/dqd of the frame's turn."""
+def _stamp_kinetic(asm, curve, kin, body, energy, index):
+    """Mass, gyroscopic and spin-stiffness terms from the second-order part of the body's
+    kinetic energy, and its terms with the curve inputs (generator.frames): the centrifugal
+    force and the precession of a spinning wheelset (-dT/dq), and d/dt dT/dqd of the
+    frame's turn. Returns that second-order part."""
     local = kin.body_coordinates(body)
     qs, qds = [c.q for c in local], [c.qd for c in local]
-    energy = kin.kinetic_energy(body)
     outside = [s for s in kin.frame_symbols(energy) if s in curve.columns]
     variables = qds + qs + outside
     _, hess = quadratic_part(energy, variables)
@@ -268,13 +314,14 @@ def _stamp_body(asm, curve, kin, body, index):
                 asm.add("C", "gyroscopic", ib, ia, -h)
             elif a >= n and b >= n:
                 asm.add("K", "spin", ia, ib, -h)
-    return [Energy(body.name, EnergyKind.KINETIC, sp.expand(quad))]
+    return sp.expand(quad)
 
 
-def _stamp_energy(asm, groups, kin, index, energy):
-    """The Hessian of one element energy at rest, stamped: potential energies into K (and
-    the displacement-input maps), dissipation functions into C (and the rate-input maps).
-    `groups`: the Inputs the energy may depend on (its own track inputs, the curve)."""
+def stamp_energy(asm, groups, kin, index, energy):
+    """The Hessian of one element energy (ElementEnergy) at rest, stamped into `asm`:
+    potential energies into K (and the displacement-input maps), dissipation functions into
+    C (and the rate-input maps). `groups`: the Inputs the energy may depend on (its own
+    track inputs, the curve); the nonlinear part stamps its suspension terms with it too."""
     coords = kin.coordinates_in(energy.expr)
     free = energy.expr.free_symbols
     excitations = [(g, s) for g in groups for s in g.columns if s in free]

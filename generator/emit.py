@@ -33,7 +33,7 @@ LINE_LENGTH = 100
 MATRIX_CODES = {"M": 0, "C": 1, "K": 2}  # as the C tables number the matrices
 
 
-def _print_integer_power(printer, expr):
+def print_integer_power(printer, expr):
     """Integer powers as products: faster to compile and to run than pow(), or None."""
     base, exp = expr.as_base_exp()
     if exp.is_Integer and 0 < abs(int(exp)) <= 4:
@@ -46,14 +46,19 @@ def _print_integer_power(printer, expr):
     return None
 
 
-class _CPrinter(C99CodePrinter):
+class CPrinter(C99CodePrinter):
+    """C99 with small integer powers as products (print_integer_power); the printer of every
+    generated C file."""
+
     def _print_Pow(self, expr):
-        return _print_integer_power(self, expr) or super()._print_Pow(expr)
+        return print_integer_power(self, expr) or super()._print_Pow(expr)
 
 
-class _PyPrinter(PythonCodePrinter):
+class PyPrinter(PythonCodePrinter):
+    """Python with small integer powers as products; the printer of the linear modules."""
+
     def _print_Pow(self, expr, rational=False):
-        return _print_integer_power(self, expr) or super()._print_Pow(expr, rational)
+        return print_integer_power(self, expr) or super()._print_Pow(expr, rational)
 
 
 # Where a long expression may be broken: after a space, after a lone '*' (not inside
@@ -112,7 +117,10 @@ class Block:
     offset: int = 0  # position of the first entry in the flat list of all nonzero entries
 
 
-def _blocks(terms, row_names, column_names):
+def term_blocks(terms, row_names, column_names):
+    """One Block per coefficient term (derive.Term), its entries reduced by common
+    subexpressions and labelled `matrix[row, column]` by the names given, numbered into one
+    flat list of nonzero entries (Block.offset)."""
     blocks = []
     offset = 0
     for k, term in enumerate(terms):
@@ -151,7 +159,9 @@ def _expressions(blocks):
         yield from (e for _, _, e, _ in b.entries)
 
 
-def _environment():
+def template_environment():
+    """The Jinja environment of templates/: unknown names are errors (StrictUndefined),
+    and the filter `numbers` wraps lists of numbers (wrap_numbers)."""
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(TEMPLATES),
         undefined=jinja2.StrictUndefined,
@@ -234,7 +244,7 @@ def _backend_blocks(derivation):
     """(term blocks, input blocks, derivative blocks): what both backends print, built
     once (CSE and the derivative of every entry by every parameter are the slow steps)."""
     coords = [c.name for c in derivation.coordinates]
-    blocks = _blocks(derivation.terms, coords, coords)
+    blocks = term_blocks(derivation.terms, coords, coords)
     flat = [(b.index, (i, j)) for b in blocks for i, j, *_ in b.entries]
     derivative_blocks = derivatives.entry_derivatives(
         derivation, [(t, ij, derivation_entry(derivation, t, ij)) for t, ij in flat]
@@ -242,7 +252,7 @@ def _backend_blocks(derivation):
     reduced = [_reduced_derivatives(db) for db in derivative_blocks]
     return (
         blocks,
-        _blocks(all_input_terms(derivation), coords, all_inputs(derivation)),
+        term_blocks(all_input_terms(derivation), coords, all_inputs(derivation)),
         list(zip(derivative_blocks, reduced, strict=True)),
     )
 
@@ -298,7 +308,7 @@ def _code_context(derivation, printer, python, shared):
         ],
         nnz=sum(len(b.entries) for b in blocks),
         input_nnz=sum(len(b.entries) for b in input_blocks),
-        tables=_tables(
+        tables=index_tables(
             blocks, input_blocks, len(derivation.coordinates), len(all_inputs(derivation))
         )
         | {
@@ -347,7 +357,7 @@ def drawing_context(model):
     each suspension element's end points on its two bodies and each contact's wheel (its
     centre on the wheelset and its contact point on the rail), at rest. Entries that are
     zero are left to np.zeros."""
-    printer = _PyPrinter()
+    printer = PyPrinter()
     bodies = {b.name for b in model.bodies}
 
     def body(b):
@@ -472,8 +482,10 @@ def curve_derivatives(derivation, input_blocks, printer):
     }
 
 
-def _tables(blocks, input_blocks, n, n_inputs):
-    """Index tables: where each entry goes (term, row, column, row-major position)."""
+def index_tables(blocks, input_blocks, n, n_inputs):
+    """The index tables the runtime assembles matrices with: each term's matrix and power of
+    V, and where each entry goes (term, row, column, row-major position), for the matrix
+    terms (`n` columns) and the input maps (`n_inputs` columns)."""
     out = {
         "term_matrix": [MATRIX_CODES[b.matrix] for b in blocks],
         "term_power": [b.power for b in blocks],
@@ -503,17 +515,17 @@ def render(derivation: Derivation, digest: str, inputs) -> dict:
         format_version=FORMAT_VERSION,
         sympy_version=sp.__version__,
     )
-    env = _environment()
+    env = template_environment()
     shared = _backend_blocks(derivation)
     files = {
         ".py": env.get_template("numpy_module.py.j2").render(
             **common,
-            **_code_context(derivation, _PyPrinter(), True, shared),
-            **curve_derivatives(derivation, shared[1], _PyPrinter()),
+            **_code_context(derivation, PyPrinter(), True, shared),
+            **curve_derivatives(derivation, shared[1], PyPrinter()),
             **drawing_context(model),
         ),
         ".c": env.get_template("c_module.c.j2").render(
-            **common, **_code_context(derivation, _CPrinter(), False, shared)
+            **common, **_code_context(derivation, CPrinter(), False, shared)
         ),
         ".tex": latex.render(env, derivation, common),
         ".json": metadata(derivation, digest, inputs).to_json(),

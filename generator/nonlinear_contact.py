@@ -28,7 +28,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from .derive import TERM_ORDER, Derivation, Inputs, _Assembler, _stamp_energy
+from .derive import TERM_ORDER, Assembler, Derivation, Inputs, stamp_energy
 from .kinematics import EXACT, JET, BodyKinematics, make_coordinates
 
 #: The contact's linear terms that the nonlinear contact replaces.
@@ -64,21 +64,21 @@ def suspension_terms(derivation: Derivation):
     coords = make_coordinates(model)
     kin = BodyKinematics(coords, JET)
     index = {c.q: c.index for c in coords} | {c.qd: c.index for c in coords}
-    asm, ignored = _Assembler(len(coords)), _Assembler(len(coords))
+    asm, ignored = Assembler(len(coords)), Assembler(len(coords))
     for term in derivation.terms:
         if term.source in CONTACT_SOURCES:
             continue
         weight = sp.Symbol("V", positive=True) ** term.power
         for (i, j), expr in term.entries.items():
             asm.add(term.matrix, term.source, i, j, expr * weight)
-    track = _Assembler(len(coords))
+    track = Assembler(len(coords))
     for contact in model.contacts:
         columns = {}
         for k, excitation in enumerate(contact.inputs()):
             columns[excitation.displacement] = columns[excitation.rate] = k
         for energy in contact.energies(kin):
             if energy.element.endswith(".track_vertical"):
-                _stamp_energy(track, [Inputs(ignored, columns, "track")], kin, index, energy)
+                stamp_energy(track, [Inputs(ignored, columns, "track")], kin, index, energy)
     for (matrix, source), entries in track.blocks.items():
         for (i, j), expr in entries.items():
             asm.add(matrix, source, i, j, -expr)

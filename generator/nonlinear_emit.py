@@ -16,12 +16,12 @@ from . import nonlinear_contact as nc
 from .emit import (
     GENERATOR_COMMAND,
     MATRIX_CODES,
-    _blocks,
-    _CPrinter,
-    _environment,
-    _print_integer_power,
-    _tables,
+    CPrinter,
     derivative_context,
+    index_tables,
+    print_integer_power,
+    template_environment,
+    term_blocks,
     used_quantities,
     wrap,
 )
@@ -29,15 +29,16 @@ from .emit import (
 SUFFIXES = ("_nonlinear.py", "_nonlinear.c")
 
 
-class _NumPyPrinter(NumPyPrinter):
-    """NumPy functions as np.*: the pose is evaluated on arrays of states, and with a
-    complex step (railsym.nonlinear differentiates through it)."""
+class ArrayPrinter(NumPyPrinter):
+    """NumPy functions as np.*, small integer powers as products: the pose is evaluated on
+    arrays of states, and with a complex step (railsym.nonlinear differentiates through
+    it); the wheel-rail module prints with it too."""
 
     def _module_format(self, fqn, register=True):
         return super()._module_format(fqn.replace("numpy.", "np.", 1), register)
 
     def _print_Pow(self, expr, rational=False):
-        return _print_integer_power(self, expr) or super()._print_Pow(expr, rational)
+        return print_integer_power(self, expr) or super()._print_Pow(expr, rational)
 
 
 def _coordinate_symbols(derivation):
@@ -75,7 +76,7 @@ def _context(derivation, printer, python, parts):
             for b in blocks
         ],
         nnz=sum(len(b.entries) for b in blocks),
-        tables=_tables(blocks, [], len(derivation.coordinates), 0),
+        tables=index_tables(blocks, [], len(derivation.coordinates), 0),
         constants_used=c_used,
         constants_derived=[statement(d.name, d.expr) for d in c_derived],
         constants=[
@@ -162,7 +163,7 @@ def render(derivation, digest: str, inputs) -> dict:
     terms = nc.suspension_terms(derivation)
     coords = [c.name for c in derivation.coordinates]
     parts = (
-        _blocks(terms, coords, coords),
+        term_blocks(terms, coords, coords),
         nc.contact_kinematics(model),
         nc.contact_constants(model),
     )
@@ -179,9 +180,9 @@ def render(derivation, digest: str, inputs) -> dict:
         matrix_codes=MATRIX_CODES,
         sympy_version=sp.__version__,
     )
-    env = _environment()
-    python = _context(derivation, _NumPyPrinter(), True, parts)
-    c = _context(derivation, _CPrinter(), False, parts)
+    env = template_environment()
+    python = _context(derivation, ArrayPrinter(), True, parts)
+    c = _context(derivation, CPrinter(), False, parts)
     return {
         "_nonlinear.py": env.get_template("nonlinear_module.py.j2").render(**common, **python),
         "_nonlinear.c": env.get_template("nonlinear_module.c.j2").render(**common, **c),

@@ -15,15 +15,15 @@ from __future__ import annotations
 import sympy as sp
 
 from . import wheel_rail as wr
-from .emit import GENERATOR_COMMAND, _CPrinter, _environment, wrap
-from .nonlinear_emit import _NumPyPrinter
+from .emit import GENERATOR_COMMAND, CPrinter, template_environment, wrap
+from .nonlinear_emit import ArrayPrinter
 
 NAME = "wheel_rail"
 SUFFIXES = (".py", ".c")
 SETTINGS = {"allow_unknown_functions": True}
 
 
-class _WheelRailNumPy(_NumPyPrinter):
+class _WheelRailNumPy(ArrayPrinter):
     def _print_Pow(self, expr, rational=False):
         if expr.exp == sp.Rational(1, 3):
             return f"np.cbrt({self._print(expr.base)})"
@@ -192,12 +192,12 @@ def render(digest: str, inputs, laws=None) -> dict:
         laws=laws,
         n_inputs=len(wr.POSE) * 2 + len(wr.RAIL),
     )
-    env = _environment()
+    env = template_environment()
     env.filters["pystring"] = python_string
     out = {}
     for suffix, printer, python in (
         (".py", _WheelRailNumPy(SETTINGS), True),
-        (".c", _CPrinter(SETTINGS), False),
+        (".c", CPrinter(SETTINGS), False),
     ):
         contacts = [_contact(law, printer, python) for law in laws]
         contacts += [_contact(law, printer, python, two_point=True) for law in laws]
