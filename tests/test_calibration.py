@@ -477,7 +477,7 @@ def both_readings_rows(*, profiles=False):
     secondary critical speed at conicity 0.15 and its change under each reading; with
     `profiles`, the sets on S1002/60E1 at 1676 mm (the pair's conicity, changed as each
     reading says, instead of 0.15)."""
-    from railsym.present.report import _value
+    from railsym.present.published import value_text
 
     relative, absolute = (calibration.load(calibration.find(n, "icf37")) for n in READINGS)
     speed = relative.target("linear critical speed at conicity 0.15")
@@ -492,8 +492,8 @@ def both_readings_rows(*, profiles=False):
         else:
             (coach, _), name = relative.at_conditions(railsym.load("icf37", set_name)), ""
         first, *moved = calibration.evaluate(coach, [speed, *changes])
-        cells = [_value(first.reached, speed)]
-        cells += [_value(r.reached, r.target) if r.reached is not None else "—" for r in moved]
+        cells = [value_text(first.reached, speed)]
+        cells += [value_text(r.reached, r.target) if r.reached is not None else "—" for r in moved]
         rows.append(f"| `{set_name}`{name} | {' | '.join(cells)} |")
     return rows
 
@@ -719,7 +719,7 @@ def value_rows():
 def target_rows():
     """Rows of the document's table of the targets (and the cheap checks) on the default
     set and on the candidate, at the published conditions."""
-    from railsym.present.report import _diff, _target_text, _value
+    from railsym.present.published import difference_text, target_text, value_text
 
     (cal, old), (_, new) = default_and_candidate()
     coaches = [cal.at_conditions(v)[0] for v in (old, new)]
@@ -727,8 +727,8 @@ def target_rows():
     rows = []
     for a, b in zip(*results, strict=True):
         t = a.target
-        cells = [f"{_value(r.reached, t)} | {_diff(r) or 'met'}" for r in (a, b)]
-        rows.append(f"| {t.name} | {_target_text(t)} | {' | '.join(cells)} |")
+        cells = [f"{value_text(r.reached, t)} | {difference_text(r) or 'met'}" for r in (a, b)]
+        rows.append(f"| {t.name} | {target_text(t)} | {' | '.join(cells)} |")
     cheap = [f for f in cal.published if f.kind != "robust_stability"]
     for a, b in zip(*(calibration.checks(c, cheap) for c in coaches), strict=True):
         published = a.figure.text or f"{a.figure.value:g}"
@@ -740,14 +740,14 @@ def speed_rows():
     """Rows of the document's tables of the critical speed: the default set with each
     fitted value moved alone to the candidate's, and the candidate with its guide and
     ballast lateral stiffnesses across their sourced ranges."""
-    from railsym.present.report import _value
+    from railsym.present.published import value_text
 
     (cal, old), (_, new) = default_and_candidate()
     crit = cal.target("secondary hunting (linear critical) speed at conicity 0.15")
 
     def speed(coach):
         (r,) = calibration.evaluate(cal.at_conditions(coach)[0], [crit])
-        return _value(r.reached, crit)
+        return value_text(r.reached, crit)
 
     rows = [f"| none (the earlier fit) | {speed(old)} |"]
     for n in (f.parameter for f in cal.free if new[f.parameter] != pytest.approx(old[f.parameter])):

@@ -18,30 +18,41 @@ from ..linear.modal import modes
 from ..linear.sensitivity import sensitivity
 from ..linear.stability import SPEED_RANGE, critical_speed
 from ..ride_quality.response import ride
-from ..studies import calibration
-from ..studies.targets import SEARCH_LIMIT_KMH, Probe
 from ..units import KMH
 from . import plots, tables, viewer
+from .calibration_study import CalibrationStudy, identifiability_section
 from .curving import curving_section
 from .hunting import hunting_section
+from .linear_sections import (
+    mode_table,
+    ride_section,
+    sensitivity_section,
+    stability_section,
+)
 from .mode_figure import mode_figure
+from .published import (
+    comparison_table,
+    published_calibration,
+    published_comparison,
+    published_section,
+)
 from .scene import scene as drawing
 from .tradeoff import tradeoff_section
 
-
-def published_calibration(model_name, name=None):
-    """Published figures for a model: those of the calibration `name`, or of its first
-    bundled calibration (if any)."""
-    if name:
-        return calibration.load(calibration.find(name, model_name))
-    folder = calibration.bundled("x").parent
-    for path in sorted(folder.glob(f"{model_name}_*.toml")):
-        return calibration.load(path)
-    return None
-
-
-def _fmt(v, digits=3):
-    return "—" if v is None else f"{v:.{digits}f}"
+#: The report's public names, some of them made in the modules beside it (importable from
+#: here, as before the split).
+__all__ = [
+    "PAGE_SPEEDS",
+    "CalibrationStudy",
+    "KickRuns",
+    "ReportOptions",
+    "build",
+    "comparison_table",
+    "identifiability_section",
+    "kick_vehicle",
+    "published_calibration",
+    "published_comparison",
+]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -107,12 +118,12 @@ def build(vehicle, out, *, options=ReportOptions(), progress=None):
         )
     lines = _head(vehicle, nonlinear=options.simulation is not None or options.hunting is not None)
     lines += _contact_section(vehicle, options.contact_table, figures)
-    lines += _published_section(vehicle, options.published)
-    lines += _stability_section(crit, options.threshold)
-    lines += _mode_table(modal, options.speed / KMH)
+    lines += published_section(vehicle, options.published)
+    lines += stability_section(crit, options.threshold)
+    lines += mode_table(modal, options.speed / KMH)
     texts = {"equations.tex": vehicle.model.equations_latex()}
     lines += _mode_shapes(vehicle, texts, options, locus, crit, figures)
-    lines += _sensitivity_section(sens, options)
+    lines += sensitivity_section(sens, options)
     lines += _ride(vehicle, options, figures)
     lines += _simulation_section(vehicle, options.simulation, figures)
     lines += hunting_section(vehicle, options.contact_table, options.hunting, figures)
@@ -173,7 +184,7 @@ def _ride(vehicle, options, figures):
     except UnstableError as refused:
         return [f"## Ride at {options.speed / KMH:g} km/h", "", f"No ride section: {refused}.", ""]
     figures["ride_psd.png"] = plots.ride_psd_figure(riding)
-    return _ride_section(riding)
+    return ride_section(riding)
 
 
 def kick_vehicle(vehicle, runs):
@@ -327,80 +338,6 @@ def _preload_convention(meta, params):
     )
 
 
-def _stability_section(crit, threshold):
-    low, high = (v / KMH for v in crit.speed_range)
-    lines = [
-        "## Linear stability",
-        "",
-        f"Speed range {low:g}–{high:g} km/h: **{crit.status}**.",
-        "",
-        "| speeds | verdict | unstable modes |",
-        "|---|---|---|",
-    ]
-    for i in crit.intervals:
-        names = (
-            ", ".join(f"{m.name} ({m.instability}, {m.frequency_hz:.2f} Hz)" for m in i.modes)
-            or "—"
-        )
-        lines.append(
-            f"| {i.low / KMH:.1f}–{i.high / KMH:.1f} km/h | "
-            f"{'stable' if i.stable else 'unstable'} | {names} |"
-        )
-    lines += _stability_quantities(crit, threshold)
-    if crit.undamped:
-        lines += [
-            "Undamped modes are neutrally stable: no damping acts on them. Add damping, "
-            "or they are not a stability result.",
-            "",
-        ]
-    return lines
-
-
-def _stability_quantities(crit, threshold):
-    low = crit.speed_range[0] / KMH
-    mode = crit.mode
-    if crit.unstable_at_start:
-        critical = f"none: unstable already at {low:g} km/h (the lowest speed examined)"
-    else:
-        critical = f"{_fmt(crit.critical_speed and crit.critical_speed / KMH, 1)} km/h"
-    what = (
-        "—"
-        if mode is None
-        else (
-            f"hunting, a Hopf point ({mode.hunting_kind})"
-            if mode.oscillatory
-            else "divergence, a static instability"
-        )
-    )
-    spans = (
-        "; ".join(
-            f"{i.low / KMH:.1f}–{i.high / KMH:.1f} km/h"
-            + (f" ({i.modes[0].name})" if i.modes else "")
-            for i in crit.threshold_intervals
-        )
-        or "nowhere in range"
-    )
-    undamped = ", ".join(f"{m.name} ({m.frequency_hz:.2f} Hz)" for m in crit.undamped)
-    return [
-        "",
-        "| quantity | value |",
-        "|---|---|",
-        f"| linear critical speed | {critical} |",
-        f"| mode losing stability first | {mode.name if mode else '—'} |",
-        f"| instability | {what} |",
-        f"| frequency at onset | {_fmt(mode and mode.frequency_hz, 2)} Hz |",
-        f"| primary hunting (car body) | {crit.kind_text('primary')} |",
-        f"| secondary hunting (bogie/wheelset) | {crit.kind_text('secondary')} |",
-        f"| least damping ratio below {threshold:g} (lateral modes < 20 Hz) | {spans} |",
-        f"| undamped modes | {undamped or 'none'} |",
-        "",
-        "![root locus](locus.png)",
-        "",
-        "![damping](damping.png)",
-        "",
-    ]
-
-
 #: Speeds of the report's mode-shape page besides its table's: this many of the locus's.
 PAGE_SPEEDS = 10
 
@@ -435,139 +372,6 @@ def _mode_shapes(vehicle, texts, options, locus, crit, figures):
         "![mode losing stability first](critical_mode.png)",
         "",
     ]
-
-
-def _sensitivity_section(sens, options):
-    lines = ["## Sensitivity of the linear critical speed", ""]
-    if sens is None:
-        why = (
-            "left out (--no-sensitivity)"
-            if not options.with_sensitivity
-            else "not computed: there is no critical speed inside the range"
-        )
-        return lines + [why[0].upper() + why[1:] + ".", ""]
-    lines += [
-        f"Elasticity (ΔVc/Vc)/(Δp/p), {sens.method_text()}, "
-        "largest first; a note marks a value that is not a derivative.",
-        "",
-        "| parameter | value | unit | elasticity | note |",
-        "|---|---|---|---|---|",
-    ]
-    for r in sens.rows[:20]:
-        lines.append(
-            f"| {r.parameter} | {r.value:.4g} | {r.unit} | {_fmt(r.elasticity, 3)} | {r.note} |"
-        )
-    return lines + ["", "![sensitivity](sensitivity.png)", ""]
-
-
-def _published_section(vehicle, published):
-    cal = published_calibration(vehicle.name, published)
-    if cal is None:
-        return []
-    lines = [
-        "## Comparison with the published figures",
-        "",
-        f"Published figures: those of the calibration `{cal.name}` "
-        f"(`{cal.path.split('/')[-1]}`), with their sources there. A figure the "
-        "vehicle cannot reach is shown with its difference, not fitted by force.",
-        "",
-    ]
-    return lines + comparison_table(vehicle, cal) + [""]
-
-
-def published_comparison(vehicle, *, published=None):
-    """The comparison table of the report, on its own (the README shows it for icf37)."""
-    cal = published_calibration(vehicle.name, published)
-    return [] if cal is None else comparison_table(vehicle, cal)
-
-
-def comparison_table(vehicle, cal):
-    """Markdown rows: each published figure, railsym's value and the difference (fitted
-    targets), or what railsym finds (checked statements), computed at the published
-    conditions (a note says which values of `params` that changed). The README's
-    comparison table is this table for the default coach (a test checks)."""
-    vehicle, changed = cal.at_conditions(vehicle)
-    probe = Probe(vehicle)
-    lines = []
-    if changed:
-        own = ", ".join(f"{n} {mine:g}" for n, mine, _ in changed)
-        lines += [
-            f"Computed at the published conditions ({cal.conditions_text()}), not at this "
-            f"set's {own}: a figure is only comparable where it was published.",
-            "",
-        ]
-    head = f"figure (at {cal.conditions_text()})" if cal.conditions else "figure"
-    lines += [f"| {head} | published | railsym | difference |", "|---|---|---|---|"]
-    for r in calibration.evaluate(vehicle, cal.targets, tolerance=cal.tolerance, probe=probe):
-        t = r.target
-        label = f"{t.name}, {t.speed_km_h:g} km/h" if t.kind == "frequency" else t.name
-        lines.append(f"| {label} | {_target_text(t)} | {_value(r.reached, t)} | {_diff(r)} |")
-    for c in calibration.checks(vehicle, cal.published, probe=probe):
-        published = c.figure.text or f"{c.figure.value:g}"
-        lines.append(
-            f"| {c.figure.label} | {published} | {c.found} | {'' if c.met else 'differs'} |"
-        )
-    return lines
-
-
-def _target_text(target):
-    return f"{target.value:g} {target.unit}".rstrip()
-
-
-def _value(value, target):
-    if value is None:
-        return f"none up to {SEARCH_LIMIT_KMH:g} km/h"
-    digits = {"Hz": 2, "km/h": 1, "%": 1}.get(target.unit, 3)
-    return f"{value:.{digits}f} {target.unit}".rstrip()
-
-
-def _diff(result):
-    if result.reached is None:
-        return "" if result.met else "no crossing in range"
-    if result.target.kind == "stable_up_to":
-        return "" if result.met else f"{100 * result.residual:+.0f} %"
-    return f"{100 * result.residual:+.0f} %"
-
-
-def _ride_section(result):
-    lines = [
-        f"## Ride at {result.speed / KMH:g} km/h on {result.track}",
-        "",
-        "Floor accelerations from the frequency response to the track irregularity "
-        f"spectrum at points {result.points[0].z:g} m above rail "
-        f"({result.f_hz[0]:g}–{result.f_hz[-1]:g} Hz; vertical profile, cross-level "
-        "and alignment uncorrelated; wheelsets delayed by their spacing). ISO 2631-1 "
-        "weighted rms (Wk vertical, Wd lateral) and Sperling's Wz; no limits are applied. "
-        "Linear model on straight track: no flange contact or other non-linearity.",
-        "",
-        "| point | direction | rms [m/s²] | ISO 2631-1 aw [m/s²] | Sperling Wz |",
-        "|---|---|---|---|---|",
-    ]
-    for p, direction, rms, iso, wz in result.rows():
-        lines.append(f"| {p.name} | {direction} | {rms:.4f} | {iso:.4f} | {wz:.2f} |")
-    return lines + ["", "![ride PSD](ride_psd.png)", ""]
-
-
-def _mode_table(modal, speed_kmh):
-    pairs = modal.pairs
-    lines = [
-        f"## Eigenvalues at {speed_kmh:g} km/h",
-        "",
-        f"{len(modal.modes)} eigenvalues: {len(pairs)} modes, {modal.complex_pairs} of "
-        "them oscillatory (a complex conjugate pair, listed once with Im ≥ 0); "
-        f"{len(modal.unstable)} unstable, {len(modal.undamped)} undamped. Names from "
-        "each mode's kinetic-energy share.",
-        "",
-        "| # | Re [1/s] | Im [rad/s] | f_d [Hz] | ζ [-] | car body % | mode | verdict |",
-        "|---|---|---|---|---|---|---|---|",
-    ]
-    for k, m in enumerate(pairs, start=1):
-        lines.append(
-            f"| {k} | {m.eigenvalue.real:.4f} | {m.eigenvalue.imag:.4f} | "
-            f"{m.frequency_hz:.3f} | {m.damping_ratio:.4f} | "
-            f"{100 * m.car_body_share:.1f} | {m.described} | {m.verdict()} |"
-        )
-    return lines + [""]
 
 
 def _contact_section(vehicle, table, figures):
@@ -617,193 +421,3 @@ def _parameter_table(params):
         lines += ["", "References:", ""]
         lines += [f"- **{k}**: {text}" for k, text in params.references.items()]
     return lines + [""]
-
-
-@dataclass
-class CalibrationStudy:
-    """A calibration's outcome as a reader needs it: each target reached or not, the
-    checked statements, the fitted values against their physical range, and (when asked)
-    the conflicting subsets and a trade-off sweep."""
-
-    result: object  # calibration.CalibrationResult
-    checks: list
-    conflicts: list | None = None
-    tradeoff: list | None = None
-
-    def _target_rows(self):
-        for r in self.result.targets:
-            t = r.target
-            at = f" ({t.speed_km_h:g} km/h)" if t.kind == "frequency" else ""
-            diff = _diff(r) or ("met" if r.met else "")
-            yield (
-                f"{t.name}{at}",
-                _target_text(t),
-                _value(r.reached, t),
-                diff,
-                r.met,
-            )
-
-    def text_lines(self):
-        lines = [f"{'target':<60} {'published':>12} {'reached':>16} {'difference':>11}  met"]
-        for label, want, got, diff, met in self._target_rows():
-            lines.append(f"{label[:60]:<60} {want:>12} {got:>16} {diff:>11}  {_yes(met)}")
-        for c in self.checks:
-            d = c.as_dict()
-            lines.append(
-                f"{d['label'][:60]:<60} {d['published'][:12]:>12} {d['railsym'][:16]:>16} "
-                f"{'':>11}  {_yes(c.met)}"
-            )
-        lines.append("fitted:")
-        unphysical = set(self.result.unphysical())
-        for n, (a, b, lo, hi) in self.result.fitted.items():
-            flag = "  (at bound)" if n in self.result.at_bounds else ""
-            flag += "  (unphysical)" if n in unphysical else ""
-            lines.append(f"  {n:<40} {a:>12.5g} -> {b:>12.5g}  [{lo:g}, {hi:g}]{flag}")
-        found = self.result.identifiability
-        if found is not None:
-            lines.append(f"identifiability: {found.summary()}")
-            lines += [f"  {v.parameter}: {v.reason}" for v in found.values]
-        for subset, _ in self.conflicts or ():
-            lines.append("conflict: " + " + ".join(t.name for t in subset))
-        if not self.result.all_met:
-            lines.append(
-                "Not every target can be met within the bounds: the residuals above are "
-                "the best compromise found, not forced."
-            )
-        return lines
-
-    def markdown(self, set_file):
-        cal = self.result.calibration
-        lines = [
-            f"# Calibration {cal.name} of {cal.model}",
-            "",
-            " ".join(cal.description.split()),
-            "",
-            f"Base set `{cal.base}`; fitted set `{set_file}`; a target is met within "
-            f"{100 * cal.tolerance:g} %. Optimizer: {self.result.message}",
-            "",
-            "| target | published | reached | difference | met |",
-            "|---|---|---|---|---|",
-        ]
-        for label, want, got, diff, met in self._target_rows():
-            lines.append(f"| {label} | {want} | {got} | {diff} | {_yes(met)} |")
-        lines += ["", "| checked (not fitted) | published | railsym | met |", "|---|---|---|---|"]
-        for c in self.checks:
-            d = c.as_dict()
-            lines.append(f"| {d['label']} | {d['published']} | {d['railsym']} | {_yes(c.met)} |")
-        lines += self._fitted_table()
-        lines += identifiability_section(self.result)
-        lines += self._bound_sources()
-        if self.conflicts is not None:
-            lines += ["", "## Conflicting targets", ""]
-            if not self.conflicts:
-                lines.append("No subset of one or two targets fails on its own.")
-            for subset, fit in self.conflicts:
-                reached = "; ".join(
-                    f"{r.target.name}: {_value(r.reached, r.target)}" for r in fit.targets
-                )
-                lines.append(f"- {' + '.join(t.name for t in subset)} (best: {reached})")
-        if self.tradeoff:
-            spec = cal.tradeoff
-            lines += [
-                "",
-                f"## Trade-off: {spec.x} against {spec.y}",
-                "",
-                f"For each imposed {spec.x}, the best {spec.y} within the bounds (a fit of "
-                "the two alone, the first held):",
-                "",
-                f"| imposed | reached {spec.x} | reached {spec.y} |",
-                "|---|---|---|",
-            ]
-            lines += [f"| {v:g} | {_fmt(x, 3)} | {_fmt(y, 3)} |" for v, x, y in self.tradeoff]
-            lines += ["", "![trade-off](tradeoff.png)"]
-        return "\n".join(lines) + "\n"
-
-    def _fitted_table(self):
-        free = {f.parameter: f for f in self.result.calibration.free}
-        lines = [
-            "",
-            "| parameter | reconstruction | fitted | ratio | bounds | physical range | |",
-            "|---|---|---|---|---|---|---|",
-        ]
-        for n, (a, b, lo, hi) in self.result.fitted.items():
-            f = free[n]
-            span = f"{f.physical_low:g} – {f.physical_high:g}" if f.physical_high else "—"
-            ratio = f"{b / a:.3g}" if a else "—"
-            flag = "at bound" if n in self.result.at_bounds else ""
-            if not f.physical(b):
-                flag = (flag + ", " if flag else "") + "unphysical"
-            lines.append(
-                f"| {n} | {a:.4g} | {b:.4g} | {ratio} | {lo:g} – {hi:g} | {span} | {flag} |"
-            )
-        return lines
-
-    def _bound_sources(self):
-        lines = ["", "Where each bound comes from:", ""]
-        for f in self.result.calibration.free:
-            lines.append(
-                f"- **{f.parameter}** ({f.reason}): low {f.low:g}: {f.bound_source('low')}; "
-                f"high {f.high:g}: {f.bound_source('high')}"
-            )
-        return lines
-
-    def as_dict(self):
-        out = dict(self.result.as_dict(), checks=[c.as_dict() for c in self.checks])
-        if self.conflicts is not None:
-            out["conflicts"] = [[t.name for t in subset] for subset, _ in self.conflicts]
-        if self.tradeoff:
-            spec = self.result.calibration.tradeoff
-            out["tradeoff"] = [
-                {"imposed": v, "x": x, "y": y, "x_label": spec.x, "y_label": spec.y}
-                for v, x, y in self.tradeoff
-            ]
-        return out
-
-
-def identifiability_section(result):
-    """Markdown: which fitted values the targets identify (on a bound or not, by which
-    targets), the rank of the targets' Jacobian, and the Jacobian itself."""
-    found = result.identifiability
-    if found is None:
-        return []
-    lines = [
-        "",
-        "## Which values the targets identify",
-        "",
-        "A value on a bound is set by the bound, not by the targets. For the others, the "
-        "exact Jacobian of the targets at the fit (linearised across each value's bounds) "
-        "says which targets move with each value and whether another value off its bounds "
-        f"could do the same. The Jacobian has {found.summary()}.",
-        "",
-        "| parameter | fitted | bounds | on a bound | identified | why | fitted targets it "
-        "moves by more than the tolerance across its bounds |",
-        "|---|---|---|---|---|---|---|",
-    ]
-    for v in found.values:
-        _, fitted, lo, hi = result.fitted[v.parameter]
-        moved = "; ".join(f"{n} ({100 * c:+.0f} %)" for n, c in v.informed_by) or "none"
-        lines.append(
-            f"| {v.parameter} | {fitted:.4g} | {lo:g} – {hi:g} | {v.bound or 'no'} | "
-            f"{_yes(v.identified)} | {v.reason} | {moved} |"
-        )
-    return lines + _sensitivity_rows(found)
-
-
-def _sensitivity_rows(found):
-    lines = [
-        "",
-        "The Jacobian: change of each target's relative residual per unit change of the "
-        "logarithm of each value (about the % change of the target per % of the value); "
-        "targets marked * do not act on the fit (weight 0, or a one-sided target met):",
-        "",
-        "| target | " + " | ".join(found.parameters) + " |",
-        "|---|" + "---|" * len(found.parameters),
-    ]
-    for name, acting, row in zip(found.targets, found.fitted, found.sensitivity, strict=True):
-        cells = " | ".join(f"{x:+.3f}" for x in row)
-        lines.append(f"| {name}{'' if acting else ' *'} | {cells} |")
-    return lines
-
-
-def _yes(met):
-    return "yes" if met else "NO"
