@@ -192,7 +192,7 @@ class CarOutline:
 
 #: The parameters every two-bogie coach declares, `$car_body`, `$bogie_frame` and
 #: `$wheelset` standing for the model's subscripts of each body group (TwoBogieCoach.tags).
-COACH = r"""
+COACH_PARAMETERS = r"""
     name                        unit     kind          symbol
     gravitational_acceleration  m/s^2    acceleration  g
         acceleration due to gravity
@@ -230,8 +230,8 @@ COACH = r"""
         half the bogie wheelbase
 """
 
-#: A bolster's rows of COACH (`$bolster`: its subscript), for coaches with bolsters.
-BOLSTER = """
+#: A bolster's rows of COACH_PARAMETERS (`$bolster`: its subscript), for coaches with bolsters.
+BOLSTER_PARAMETERS = """
     bolster_mass                kg       mass          m_{$bolster}
         mass of one bolster
     bolster_roll_inertia        kg*m^2   inertia       I_{${bolster}x}
@@ -279,7 +279,9 @@ class TwoBogieCoach:
     car_body_mass: str = "car body mass"  # the car body mass's description
 
     def declare(self, m) -> Coach:
-        table = COACH.replace("    $bolster_rows\n", BOLSTER if self.bolsters else "")
+        table = COACH_PARAMETERS.replace(
+            "    $bolster_rows\n", BOLSTER_PARAMETERS if self.bolsters else ""
+        )
         p = m.declare(parameter_table(table, car_body_mass=self.car_body_mass, **self.tags))
         m.gravity = p.gravitational_acceleration
         wheel = wheel_geometry(m)
