@@ -25,6 +25,12 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 import railsym  # noqa: E402
+from railsym.contact import contact_table, track_setup  # noqa: E402
+from railsym.hunting.continuation import Settings, follow  # noqa: E402
+from railsym.hunting.hopf import hopf_point  # noqa: E402
+from railsym.linear.stability import critical_speed  # noqa: E402
+from railsym.nonlinear.system import NonlinearVehicle  # noqa: E402
+from railsym.units import KMH  # noqa: E402
 from railsym.vehicle.compiled import compiler  # noqa: E402
 
 MODELS = railsym.available_models()
@@ -157,3 +163,109 @@ def legends_over_axes(fig):
         for ax in fig.axes
         if legend.get_window_extent().overlaps(ax.get_window_extent())
     ]
+
+
+# -- the nonlinear vehicles and branches several rooms' tests share (built once a session)
+
+_CACHE = {}
+
+
+def wheelset(profiles):
+    """The restrained wheelset on its cone, or on S1002/60E1 at 1435 mm, 1:40."""
+    if profiles not in _CACHE:
+        table = None
+        if profiles:
+            setup = track_setup("standard", inclination="1:40", rolling_radius_mm=457.5)
+            table = contact_table("S1002", "60E1", setup)
+        _CACHE[profiles] = NonlinearVehicle(vehicle("wheelset_restrained"), table=table)
+    return _CACHE[profiles]
+
+
+def linear_critical_speed(nonlinear):
+    return critical_speed(nonlinear.linear, speed_range=(5 * KMH, 700 * KMH)).critical_speed
+
+
+def branch(profiles, *, amplitude, points):
+    key = ("branch", profiles, amplitude, points)
+    if key not in _CACHE:
+        nonlinear = wheelset(profiles)
+        hopf = hopf_point(nonlinear, linear_critical_speed(nonlinear))
+        settings = Settings(points=points, start_amplitude=amplitude)
+        _CACHE[key] = follow(nonlinear, hopf, settings=settings)
+    return _CACHE[key]
+
+
+def broad_gauge_coach(smoothing_m, *, friction=0.4):
+    """icf37 on S1002/60E1 at 1676 mm (flange back 1600 mm, 1:40), Shen-Hedrick-Elkins:
+    the contact jumps from the tread to the flange root at a shift of 0.70-0.75 mm."""
+    key = ("coach", smoothing_m, friction)
+    if key not in _CACHE:
+        setup = track_setup(
+            "indian-broad", flange_back_mm=1600, inclination="1:40", rolling_radius_mm=457.5
+        )
+        _CACHE[key] = NonlinearVehicle(
+            vehicle("icf37", PAPER_FIT),  # its Hopf point below 600 km/h, as the README's
+            table=contact_table("S1002", "60E1", setup),
+            creep="shen-hedrick-elkins",
+            friction=friction,
+            contact_smoothing=smoothing_m,
+        )
+    return _CACHE[key]
+
+
+def smoothed_branch():
+    """The restrained wheelset's whole branch on the commands' table (S1002/60E1 at
+    1435 mm, the default set's 460 mm rolling radius) smoothed as they smooth it."""
+    if "smoothed" not in _CACHE:
+        from railsym.cli.bifurcation import CONTACT_SMOOTHING_MM
+        from railsym.nonlinear.system import Profiles
+
+        restrained = vehicle("wheelset_restrained")
+        table = Profiles("S1002", "60E1", "standard").table(restrained)
+        smoothed = NonlinearVehicle(
+            restrained, table=table, contact_smoothing=CONTACT_SMOOTHING_MM * 1e-3
+        )
+        hopf = hopf_point(smoothed, linear_critical_speed(smoothed))
+        settings = Settings(points=110, start_amplitude=2e-5)
+        _CACHE["smoothed"] = follow(smoothed, hopf, settings=settings)
+    return _CACHE["smoothed"]
+
+
+def companion(M, C, K):
+    """[[0, I], [-M^-1 K, -M^-1 C]] by plain LU solves: an independent route to railsym's
+    Cholesky-based state matrix."""
+    n = M.shape[0]
+    return np.block(
+        [[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]]
+    )
+
+
+def condensed_gravitational(model, p):
+    """The wheelset's lateral-yaw gravitational stiffness with its vertical and roll
+    condensed out, and the roll per lateral shift."""
+    terms = model.matrices_by_source(p)
+    K = terms[("K", 0, "elastic")] + terms[("K", 0, "gravitational")]
+    names = model.coordinates
+    a = [names.index("wheelset.y"), names.index("wheelset.yaw")]
+    b = [names.index("wheelset.z"), names.index("wheelset.roll")]
+    roll_per_y = -np.linalg.solve(K[np.ix_(b, b)], K[np.ix_(b, a)])
+    condensed = K[np.ix_(a, a)] + K[np.ix_(a, b)] @ roll_per_y
+    return condensed, roll_per_y
+
+
+def en15302_reference(case):
+    """(y mm, delta_r mm, conicity) of EN 15302 Annex E's case E1 or E4 (tests/data/en15302)."""
+    delta_r = np.loadtxt(DATA / "en15302" / f"en15302_{case}_delta_r.dat")
+    half = (delta_r.size - 1) // 2
+    y = np.round(0.1 * np.arange(-half, half + 1), 10)
+    return y, delta_r, np.loadtxt(DATA / "en15302" / f"en15302_{case}_conicity.dat")
+
+
+def commands():
+    """{name: subparser} of every command, as the parser declares them."""
+    import argparse
+
+    from railsym.cli import build_parser
+
+    parser = build_parser()
+    return next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)).choices

@@ -1,21 +1,23 @@
 """The command line: outputs, and one clear line with exit status 2 for bad input."""
 
-import argparse
 import json
 import subprocess
 import sys
 
 import pytest
-from conftest import MODELS, ROOT, interrupt_after, interruptible, load, run, source_copy
+from conftest import (
+    MODELS,
+    ROOT,
+    commands,
+    interrupt_after,
+    interruptible,
+    load,
+    run,
+    source_copy,
+)
 
 import railsym
-from railsym.cli import EXAMPLES, build_parser, main
-
-
-def commands():
-    """{name: subparser} of every command, as the parser declares them."""
-    parser = build_parser()
-    return next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)).choices
+from railsym.cli import EXAMPLES, main
 
 
 def test_models(capsys):

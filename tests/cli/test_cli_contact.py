@@ -8,8 +8,7 @@ import shlex
 
 import numpy as np
 import pytest
-from conftest import DATA, ROOT
-from test_cli import run
+from conftest import DATA, ROOT, commands, en15302_reference, run
 
 from railsym.contact import (
     conicity_of_delta_r,
@@ -374,9 +373,7 @@ def e1_turned_into_one_smaller_wheel(radius_difference_mm):
     r_left - r_right, moves by that much exactly. Returns (shift grid, delta_r); the
     conicity by Annex B of it is the reference for that set-up (as Annex E5-E8's, whose
     results are not in the data, with one wheel of 918 mm)."""
-    from test_contact_en15302 import reference
-
-    y, delta_r, _ = reference("E1")
+    y, delta_r, _ = en15302_reference("E1")
     return y, delta_r + radius_difference_mm
 
 
@@ -486,8 +483,6 @@ def test_a_linear_analysis_runs_about_the_equilibrium_of_unlike_wheels(capsys):
 
 def profile_commands():
     """{name: options} of every command that takes --wheel."""
-    from test_cli import commands
-
     found = {}
     for name, parser in commands().items():
         options = {o for a in parser._actions for o in a.option_strings}

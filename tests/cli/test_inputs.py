@@ -1,22 +1,14 @@
 """Every input answered: one line, exit 2 for user mistakes, nothing half-written."""
 
-import argparse
 import json
 import os
 import subprocess
 import sys
 
 import pytest
-from conftest import ROOT, run
+from conftest import ROOT, commands, run
 
 from railsym.cli import build_parser
-
-
-def commands():
-    """{name: subparser} of every command, as the parser declares them."""
-    parser = build_parser()
-    return next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)).choices
-
 
 BAD = [
     (["modes", "--speed", "inf"], "--speed: speed must be a finite speed > 0 km/h, got inf"),

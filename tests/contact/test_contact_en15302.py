@@ -22,7 +22,7 @@ the conicity to within 0.015 (E1) and 0.04 (E4).
 
 import numpy as np
 import pytest
-from conftest import DATA
+from conftest import en15302_reference as reference
 
 from railsym.contact import (
     conicity_of_delta_r,
@@ -33,13 +33,6 @@ from railsym.contact import (
 )
 
 CASES = {"E1": "EN15302-A", "E4": "EN15302-I"}
-
-
-def reference(case):
-    delta_r = np.loadtxt(DATA / "en15302" / f"en15302_{case}_delta_r.dat")
-    half = (delta_r.size - 1) // 2
-    y = np.round(0.1 * np.arange(-half, half + 1), 10)
-    return y, delta_r, np.loadtxt(DATA / "en15302" / f"en15302_{case}_conicity.dat")
 
 
 def table_for(case, roll):

@@ -5,7 +5,7 @@ gravitational stiffness of S1002 on 60E1 against the rigid wheelset of the conta
 import numpy as np
 import pytest
 import sympy as sp
-from test_closed_forms import condensed_gravitational
+from conftest import condensed_gravitational
 
 import railsym
 from generator import contact_geometry as cg

@@ -5,9 +5,8 @@ Every expected number below is the closed form's, never an input to the code und
 
 import math
 
-import numpy as np
 import pytest
-from conftest import DATA, derivation, load
+from conftest import DATA, condensed_gravitational, derivation, load
 
 import railsym
 from railsym.contact.creep import creep_coefficients, kalker_c, shear_modulus
@@ -68,17 +67,6 @@ def test_rigid_bogie_wavelength_unequal_creep():
     assert 2 * math.pi * speed / kinematic_mode(model, p, speed).imag == pytest.approx(
         expected, rel=1e-4
     )
-
-
-def condensed_gravitational(model, p):
-    terms = model.matrices_by_source(p)
-    K = terms[("K", 0, "elastic")] + terms[("K", 0, "gravitational")]
-    names = model.coordinates
-    a = [names.index("wheelset.y"), names.index("wheelset.yaw")]
-    b = [names.index("wheelset.z"), names.index("wheelset.roll")]
-    roll_per_y = -np.linalg.solve(K[np.ix_(b, b)], K[np.ix_(b, a)])
-    condensed = K[np.ix_(a, a)] + K[np.ix_(a, b)] @ roll_per_y
-    return condensed, roll_per_y
 
 
 def test_gravitational_stiffness_knife_edge():

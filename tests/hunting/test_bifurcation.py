@@ -18,7 +18,17 @@ only the square-root law every generic Hopf point has (Guckenheimer & Holmes 198
 
 import numpy as np
 import pytest
-from conftest import PAPER_FIT, needs_compiler, run, vehicle
+from conftest import (
+    PAPER_FIT,
+    branch,
+    broad_gauge_coach,
+    linear_critical_speed,
+    needs_compiler,
+    run,
+    smoothed_branch,
+    vehicle,
+    wheelset,
+)
 
 from railsym.contact import contact_table, track_setup
 from railsym.hunting.continuation import Settings, follow
@@ -30,33 +40,6 @@ from railsym.nonlinear.system import NonlinearVehicle
 from railsym.units import KMH
 
 pytestmark = needs_compiler
-
-_CACHE = {}
-
-
-def wheelset(profiles):
-    """The restrained wheelset on its cone, or on S1002/60E1 at 1435 mm, 1:40."""
-    if profiles not in _CACHE:
-        table = None
-        if profiles:
-            setup = track_setup("standard", inclination="1:40", rolling_radius_mm=457.5)
-            table = contact_table("S1002", "60E1", setup)
-        _CACHE[profiles] = NonlinearVehicle(vehicle("wheelset_restrained"), table=table)
-    return _CACHE[profiles]
-
-
-def linear_critical_speed(nonlinear):
-    return critical_speed(nonlinear.linear, speed_range=(5 * KMH, 700 * KMH)).critical_speed
-
-
-def branch(profiles, *, amplitude, points):
-    key = ("branch", profiles, amplitude, points)
-    if key not in _CACHE:
-        nonlinear = wheelset(profiles)
-        hopf = hopf_point(nonlinear, linear_critical_speed(nonlinear))
-        settings = Settings(points=points, start_amplitude=amplitude)
-        _CACHE[key] = follow(nonlinear, hopf, settings=settings)
-    return _CACHE[key]
 
 
 def test_the_monodromy_is_the_same_three_ways():
@@ -565,24 +548,6 @@ def test_a_branch_in_doubt_exits_2_naming_why_with_its_partial_diagram(
 # -- the contact table smoothed over a stated width (railsym.nonlinear.geometry) -------
 
 
-def _coach(smoothing_m, *, friction=0.4):
-    """icf37 on S1002/60E1 at 1676 mm (flange back 1600 mm, 1:40), Shen-Hedrick-Elkins:
-    the contact jumps from the tread to the flange root at a shift of 0.70-0.75 mm."""
-    key = ("coach", smoothing_m, friction)
-    if key not in _CACHE:
-        setup = track_setup(
-            "indian-broad", flange_back_mm=1600, inclination="1:40", rolling_radius_mm=457.5
-        )
-        _CACHE[key] = NonlinearVehicle(
-            vehicle("icf37", PAPER_FIT),  # its Hopf point below 600 km/h, as the README's
-            table=contact_table("S1002", "60E1", setup),
-            creep="shen-hedrick-elkins",
-            friction=friction,
-            contact_smoothing=smoothing_m,
-        )
-    return _CACHE[key]
-
-
 def test_smoothing_keeps_straight_channels_and_makes_the_jump_continuous():
     from railsym.errors import ParameterError
     from railsym.nonlinear import geometry
@@ -593,7 +558,7 @@ def test_smoothing_keeps_straight_channels_and_makes_the_jump_continuous():
     values_and_slopes = zip(cone.evaluate(shifts)[:2], smooth.evaluate(shifts)[:2], strict=True)
     for raw_part, smooth_part in values_and_slopes:
         assert np.allclose(raw_part, smooth_part, rtol=0, atol=1e-9)
-    raw = _coach(0.0).contacts.geometry
+    raw = broad_gauge_coach(0.0).contacts.geometry
     width = 0.1e-3
     smooth = geometry.smoothed(raw, width)
     y = np.linspace(0.4e-3, 1.1e-3, 1401)[:, None] * np.ones(raw.values.shape[0])
@@ -626,7 +591,7 @@ def test_smoothing_keeps_straight_channels_and_makes_the_jump_continuous():
 def test_the_default_smoothing_moves_the_hopf_point_less_than_a_thousandth():
     from railsym.cli.bifurcation import CONTACT_SMOOTHING_MM
 
-    raw, smooth = _coach(0.0), _coach(CONTACT_SMOOTHING_MM * 1e-3)
+    raw, smooth = broad_gauge_coach(0.0), broad_gauge_coach(CONTACT_SMOOTHING_MM * 1e-3)
     linear = linear_critical_speed(raw)
     assert linear_critical_speed(smooth) == linear  # the linear model reads the table as is
     assert hopf_point(smooth, linear).speed == pytest.approx(
@@ -638,7 +603,7 @@ def test_smoothing_keeps_rest_an_equilibrium():
     """The kernel's average of a curved channel would move the axle height and rolling
     radius at Y = 0 (R by 3.5e-8 m on icf37): shifted back, the field vanishes at rest on
     the smoothed table as on the raw one."""
-    smooth = _coach(1e-4)
+    smooth = broad_gauge_coach(1e-4)
     rest = np.zeros(2 * smooth.n)
     assert np.abs(smooth.derivative(rest, 300 * KMH)).max() < 1e-12
 
@@ -860,24 +825,6 @@ def test_just_past_a_fold_the_unstable_orbits_below_the_last_stable_one_keep_it(
     assert b.nonlinear_critical_speed() == pytest.approx(90.0)
     b.orbits.append(b.orbits[-1].__class__(np.zeros(2), 0.5, 89.0, np.array([1.1]), 0.25e-3))
     assert b.nonlinear_critical_speed() is None  # on below the fold, unstable: may come lower
-
-
-def smoothed_branch():
-    """The restrained wheelset's whole branch on the commands' table (S1002/60E1 at
-    1435 mm, the default set's 460 mm rolling radius) smoothed as they smooth it."""
-    if "smoothed" not in _CACHE:
-        from railsym.cli.bifurcation import CONTACT_SMOOTHING_MM
-        from railsym.nonlinear.system import Profiles
-
-        restrained = vehicle("wheelset_restrained")
-        table = Profiles("S1002", "60E1", "standard").table(restrained)
-        smoothed = NonlinearVehicle(
-            restrained, table=table, contact_smoothing=CONTACT_SMOOTHING_MM * 1e-3
-        )
-        hopf = hopf_point(smoothed, linear_critical_speed(smoothed))
-        settings = Settings(points=110, start_amplitude=2e-5)
-        _CACHE["smoothed"] = follow(smoothed, hopf, settings=settings)
-    return _CACHE["smoothed"]
 
 
 def test_critical_speed_method_fold_gives_the_branchs_fold(capsys):

@@ -8,8 +8,7 @@ become km/h; the start point takes the caller's speed range; the command line's
 import json
 
 import pytest
-from conftest import needs_compiler, run, vehicle
-from test_bifurcation import branch, linear_critical_speed, wheelset
+from conftest import branch, linear_critical_speed, needs_compiler, run, vehicle, wheelset
 
 import railsym
 from railsym.errors import InputError

@@ -3,8 +3,7 @@ are those of the library's routes (the fold from a ramp's cycle, the Hopf point,
 kind), its figure is drawn, and the command refuses it without profiles."""
 
 import pytest
-from conftest import needs_compiler, run
-from test_bifurcation import branch, wheelset
+from conftest import branch, needs_compiler, run, wheelset
 
 from railsym.hunting.fold import Search
 from railsym.present.hunting import HuntingOptions, hunting_section

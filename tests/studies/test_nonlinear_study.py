@@ -9,8 +9,7 @@ never appends to a study of other settings. The restrained wheelset on S1002/60E
 import json
 
 import pytest
-from conftest import needs_compiler, run, vehicle
-from test_bifurcation import linear_critical_speed, smoothed_branch
+from conftest import linear_critical_speed, needs_compiler, run, smoothed_branch, vehicle
 
 from railsym.errors import ParameterError
 from railsym.hunting.fold import fold_from_ramp

@@ -399,7 +399,7 @@ def test_the_nonlinear_critical_speed_is_each_designs_fold(wheelset, folded):
     stiffest design that states one is the front; the two without a Hopf point in the
     range are missing with the reason and on no front; the curving is the linear
     trade-off's."""
-    from test_bifurcation import smoothed_branch
+    from conftest import smoothed_branch
 
     rows = folded.rows
     current = folded.current

@@ -2,7 +2,7 @@
 
 import numpy as np
 import pytest
-from conftest import load, random_parameters
+from conftest import companion, load, random_parameters
 
 from railsym import Vehicle
 
@@ -21,15 +21,6 @@ def test_mass_spd_and_symmetric_elastic_parts(model_name, seed):
             np.testing.assert_allclose(value, value.T, rtol=0, atol=1e-9 * np.abs(value).max())
         if source == "gyroscopic":
             np.testing.assert_allclose(value, -value.T, rtol=0, atol=0)
-
-
-def companion(M, C, K):
-    """[[0, I], [-M^-1 K, -M^-1 C]] by plain LU solves: an independent route to railsym's
-    Cholesky-based state matrix."""
-    n = M.shape[0]
-    return np.block(
-        [[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]]
-    )
 
 
 @pytest.mark.parametrize("speed", [5.0, 30.0, 110.0])

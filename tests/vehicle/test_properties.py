@@ -1,10 +1,9 @@
 """Property-based checks over random physical parameter sets (hypothesis)."""
 
 import numpy as np
-from conftest import MODELS, load
+from conftest import MODELS, companion, load
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from test_matrices import companion
 
 import railsym
 from railsym.vehicle.spectrum import state_matrix
