@@ -5,7 +5,9 @@ C backend is optional: without a compiler (CC pointing nowhere), its tests skip 
 reason and the NumPy path is tested.
 """
 
+import json
 import os
+import re
 import sys
 import tempfile
 from functools import cache
@@ -26,10 +28,12 @@ import pytest  # noqa: E402
 
 import railsym  # noqa: E402
 from railsym.contact import contact_table, track_setup  # noqa: E402
+from railsym.curving.curve import SteadyCurve  # noqa: E402
 from railsym.hunting.continuation import Settings, follow  # noqa: E402
 from railsym.hunting.hopf import hopf_point  # noqa: E402
 from railsym.linear.stability import critical_speed  # noqa: E402
-from railsym.nonlinear.system import NonlinearVehicle  # noqa: E402
+from railsym.nonlinear.system import Contact, NonlinearVehicle, Profiles  # noqa: E402
+from railsym.studies.tradeoff import tradeoff  # noqa: E402
 from railsym.units import KMH  # noqa: E402
 from railsym.vehicle.compiled import compiler  # noqa: E402
 
@@ -269,3 +273,143 @@ def commands():
 
     parser = build_parser()
     return next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)).choices
+
+
+# -- shared by curving/test_dynamic_curving.py and its command line's tests in cli/
+
+
+def axle_poses(nonlinear, q):
+    """(lateral [m], yaw [rad]) of each axle (its left contact's pose)."""
+    pose, _, _ = nonlinear.parts.pose(q)
+    return pose[::2, 1], pose[::2, 4]
+
+
+TOML = """cant_base_mm = 1750
+[[segment]]
+kind = "straight"
+length_m = 20
+[[segment]]
+kind = "transition"
+length_m = 30
+[[segment]]
+kind = "curve"
+length_m = 150
+radius_m = 800
+direction = "right"
+cant_mm = 80
+"""
+
+
+# -- shared by present/test_viewer.py and its command line's tests in cli/
+
+
+def embedded_data(html):
+    match = re.search(
+        r'<script type="application/json" id="railsym-data">(.*?)</script>', html, re.S
+    )
+    return json.loads(match.group(1))
+
+
+# -- shared by ride_quality/test_ride.py and its command line's tests in cli/
+
+
+@pytest.fixture(scope="session")
+def ride_coach():
+    return vehicle("icf37")
+
+
+# -- shared by studies/test_curving_sensitivity.py and its command line's tests in cli/
+
+
+SENSITIVITY_CURVE = SteadyCurve(600.0, 75.0, 80 * KMH)
+
+
+#: railsym curving's contact on S1002/60E1 (its default law, friction and smoothing).
+SENSITIVITY_CONTACT = Contact(
+    profiles=Profiles("S1002", "60E1", "standard"),
+    creep="shen-hedrick-elkins",
+    friction=0.4,
+    surface=None,
+    smoothing=0.5e-3,
+)
+
+
+# -- shared by studies/test_nonlinear_study.py and its command line's tests in cli/
+
+
+def fold_study_rows(path):
+    import csv
+
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+# -- shared by studies/test_tradeoff.py and its command line's tests in cli/
+
+
+TRADEOFF_CURVE = SteadyCurve(1000.0, 0.0, 20.0)
+
+
+TRADEOFF_SPEEDS = (5 * KMH, 600 * KMH)
+
+
+TRADEOFF_STIFFNESS = "restraint_lateral_stiffness"
+
+
+@pytest.fixture(scope="session")
+def tradeoff_wheelset():
+    return railsym.load("wheelset_restrained")
+
+
+TRADEOFF_PROFILES = Contact(
+    profiles=Profiles("S1002", "60E1", "standard"),
+    creep="linear",
+    friction=None,
+    surface=None,
+    smoothing=0.0,
+)
+
+
+#: The fold's contact as `railsym study --nonlinear` takes it on the restrained wheelset
+#: (S1002/60E1 at 1435 mm, linear creep, the table smoothed over 0.1 mm).
+STUDY_FOLD_CONTACT = Contact(
+    profiles=Profiles("S1002", "60E1", "standard"),
+    creep="linear",
+    friction=None,
+    surface=None,
+    smoothing=1e-4,
+)
+
+
+TRADEOFF_YAW = {"restraint_yaw_stiffness": (0.5, 2.0)}
+
+
+#: 5 to 700 km/h: the two stiffest yaw restraints have no Hopf point in it.
+TRADEOFF_FOLD_SPEEDS = (5 * KMH, 700 * KMH)
+
+
+@pytest.fixture(scope="session")
+def tradeoff_folded(tradeoff_wheelset):
+    """Five yaw restraints, the nonlinear critical speed against the curving's attack."""
+    return tradeoff(
+        tradeoff_wheelset,
+        vary=TRADEOFF_YAW,
+        points=5,
+        curves=[TRADEOFF_CURVE],
+        contact=TRADEOFF_PROFILES,
+        objective="attack",
+        speed_range=TRADEOFF_FOLD_SPEEDS,
+        nonlinear=STUDY_FOLD_CONTACT,
+    )
+
+
+TRADEOFF_COACH_PROFILES = [
+    "--wheel",
+    "S1002",
+    "--rail",
+    "60E1",
+    "--gauge",
+    "indian-broad",
+    "--flange-back",
+    "1600",
+]

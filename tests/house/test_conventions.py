@@ -1,7 +1,5 @@
 """Physics conventions pinned: creep coefficient names, signs, units, axle vs wheel load."""
 
-import json
-
 import numpy as np
 import pytest
 from conftest import load
@@ -107,15 +105,6 @@ def test_axle_load_is_both_wheels():
         edge, unit, "wheelset.roll"
     )
     assert axle_load == pytest.approx(weight / 4, rel=1e-12)
-
-
-def test_cli_speed_is_km_h(capsys):
-    from railsym.cli import main
-
-    assert main(["modes", "--model", "wheelset_free", "--speed", "36", "--json"]) == 0
-    out = json.loads(capsys.readouterr().out)
-    assert out["speed_m_s"] == pytest.approx(10.0)
-    assert out["speed_km_h"] == pytest.approx(36.0)
 
 
 def test_coordinates_follow_paper_numbering():

@@ -8,7 +8,7 @@ become km/h; the start point takes the caller's speed range; the command line's
 import json
 
 import pytest
-from conftest import branch, linear_critical_speed, needs_compiler, run, vehicle, wheelset
+from conftest import branch, linear_critical_speed, needs_compiler, wheelset
 
 import railsym
 from railsym.errors import InputError
@@ -158,30 +158,6 @@ def test_a_setting_the_method_cannot_use_is_refused(method, settings, words):
         railsym.nonlinear_critical_speed(
             wheelset(True), method=method, speed_range=RANGE, **settings
         )
-
-
-def test_critical_speed_method_fold_without_speeds_is_the_study_rows_answer(capsys):
-    """`critical-speed --nonlinear --method fold` with no --speeds: the ramp a study row
-    takes (0.8 of the Hopf speed, a kick of 0.8 of the flange clearance, 5 km/h per s),
-    said in the text; its speed is the row's."""
-    from railsym.nonlinear.system import Contact, Profiles
-    from railsym.studies.nonlinear import FoldRows
-
-    argv = ["critical-speed", "--model", "wheelset_restrained", "--nonlinear", "--creep-law",
-            "linear", "--wheel", "S1002", "--rail", "60E1", "--gauge", "standard",
-            "--speed-range", "5", "700", "--method", "fold"]  # fmt: skip
-    code, out, _ = run(capsys, *argv, "--json")
-    said = json.loads(out)
-    contact = Contact(profiles=Profiles("S1002", "60E1", "standard"), creep="linear",
-                      friction=None, surface=None, smoothing=1e-4)  # fmt: skip
-    rows = FoldRows(contact=contact, speed_range=(5 * KMH, 700 * KMH))
-    row = rows(vehicle("wheelset_restrained"), {})
-    assert code == 0 and row["status"] == "stated"
-    assert said["nonlinear_critical_speed_km_h"] == row["nonlinear_critical_speed_km_h"]
-    assert said["ramp"]["from_km_h"] == row["ramp_start_km_h"]
-    assert said["ramp_start_fraction_of_hopf"] == 0.8 and said["ramp_rate_km_h_per_s"] == 5
-    code, out, _ = run(capsys, *argv)
-    assert code == 0 and "0.8 of the Hopf speed, chosen as study --nonlinear chooses it" in out
 
 
 def test_the_figure_draws_each_methods_evidence(tmp_path):

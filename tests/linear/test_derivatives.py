@@ -216,24 +216,6 @@ def test_mode_sensitivities_equal_finite_differences():
             )
 
 
-def test_modes_sensitivity_on_the_command_line(capsys):
-    import json
-
-    from railsym.cli import main
-
-    assert (
-        main(
-            ["modes", "--model", "wheelset_restrained", "--speed", "200", "--sensitivity", "--json"]
-        )
-        == 0
-    )
-    data = json.loads(capsys.readouterr().out)
-    moves = data["modes"][0]["sensitivity"]
-    assert set(moves["damping_ratio_per_relative_change"]) == set(
-        load("wheelset_restrained").parameter_names
-    )
-
-
 def _dense_crossings(family, low_kmh, high_kmh):
     """Reference: growth rate on a 1 km/h grid, every sign change refined by Brent's
     method; (speed [km/h], rising) of each crossing, and whether unstable at the start."""

@@ -4,11 +4,9 @@ closed form, sliding windows in metres of track on a speed ramp, the ICF coach p
 below its critical speed and failing on a hunting limit cycle, and railsym simulate's
 report of it."""
 
-import json
-
 import numpy as np
 import pytest
-from conftest import PAPER_FIT, needs_compiler, run, vehicle
+from conftest import PAPER_FIT, needs_compiler, vehicle
 
 from railsym.contact import contact_table, track_setup
 from railsym.errors import InputError, ParameterError
@@ -37,8 +35,6 @@ RATE_HZ = 200.0
 #: speed (314.1 km/h on these profiles, README).
 KICK_M = 5e-3
 HUNTING_KMH, QUIET_KMH = 450.0, 200.0
-PROFILE_OPTIONS = ["--wheel", "S1002", "--rail", "60E1", "--gauge", "indian-broad",
-                   "--flange-back", "1600"]  # fmt: skip
 
 
 def test_the_limits_are_the_formulas_worked_by_hand():
@@ -186,55 +182,3 @@ def test_on_a_ramp_each_window_has_the_speed_of_its_middle(broad_gauge):
     middle = found.window_start_m + WINDOW_M / 2
     expected = np.sqrt(start**2 + 2 * (end - start) / duration * middle) / KMH
     assert found.window_speed_km_h == pytest.approx(expected, rel=1e-6)
-
-
-@needs_compiler
-def test_simulate_reports_the_assessment_per_speed(tmp_path, capsys):
-    """--json: per run its en14363 block (keys with units); printed: one line per speed;
-    each speed's files in its own folder."""
-    out = tmp_path / "out"
-    argv = ["simulate", "--model", "icf37", "--duration", "4", "--kick", "5mm",
-            *PROFILE_OPTIONS, "--no-plots", "--quiet", "--output", str(out)]  # fmt: skip
-    code, text, err = run(capsys, *argv, "--speed", "200", "450", "--json")
-    assert code == 0, err
-    runs = json.loads(text)["runs"]
-    assert [r["speed_km_h"][0] for r in runs] == [200.0, 450.0]
-    assert [r["en14363"]["passes"] for r in runs] == [True, False]
-    wheelset = runs[1]["en14363"]["wheelsets"][1]
-    assert {"sum_Y_rms_max_kN", "limit_kN", "ratio", "passes", "static_wheel_load_kN"} <= set(
-        wheelset
-    )
-    assert wheelset["ratio"] == pytest.approx(wheelset["sum_Y_rms_max_kN"] / wheelset["limit_kN"])
-    frame = runs[1]["en14363"]["bogie_frames"][0]
-    assert {"acceleration_rms_max_m_s2", "limit_m_s2", "bogie_mass_t"} <= set(frame)
-    for kmh, summary in zip(("200", "450"), runs, strict=True):
-        assert json.loads((out / f"{kmh}_km_h" / "summary.json").read_text()) == summary
-    code, text, _ = run(capsys, *argv, "--speed", "200", "450")
-    rows = [line.split() for line in text.splitlines() if line.split()[:1] in (["200"], ["450"])]
-    assert [row[-1] for row in rows] == ["passes", "FAILS"]
-
-
-@needs_compiler
-def test_a_run_too_short_to_assess_says_so(tmp_path, capsys):
-    """30 km/h for 2 s is 16.7 m of track: the run stands, its assessment says why not."""
-    code, text, err = run(capsys, "simulate", "--model", "icf37", "--speed", "30",
-                          "--duration", "2", "--no-plots", "--quiet", "--json",
-                          "--output", str(tmp_path / "out"))  # fmt: skip
-    assert code == 0, err
-    found = json.loads(text)["en14363"]
-    assert found["assessed"] is False and "16.7 m" in found["reason"]
-
-
-@pytest.mark.parametrize(
-    ("speeds", "says"),
-    [
-        (["100", "100"], "--speed 100 km/h given twice"),
-        ([str(v) for v in range(100, 190, 10)], "--speed takes at most 8 speeds, got 9"),
-    ],
-)
-def test_bad_speeds_are_one_line_and_nothing_written(tmp_path, capsys, speeds, says):
-    out = tmp_path / "out"
-    code, _, err = run(capsys, "simulate", "--model", "icf37", "--speed", *speeds,
-                       "--output", str(out))  # fmt: skip
-    assert code == 2 and says in err and len(err.strip().splitlines()) == 1
-    assert not out.exists()

@@ -261,25 +261,6 @@ def test_a_flanging_wheel_reports_both_points_and_their_sums():
     assert len(said) == (abs(fastsim / law - 1) > FASTSIM_NOTE)
 
 
-@pytest.mark.parametrize(
-    "command",
-    [
-        ["tradeoff", "--vary", "primary_longitudinal_stiffness=0.5:2x", "--curve",
-         "R=600,cant=100mm,speed=80", "--linear"],
-        ["simulate", "--speed", "80", "--duration", "1"],
-    ],
-)  # fmt: skip
-def test_the_other_commands_refuse_two_points_where_they_cannot_be(capsys, tmp_path, command):
-    """tradeoff --linear has one contact per wheel; simulate without profiles no flange."""
-    from railsym.cli import main
-
-    code = main([*command, "--model", "icf37", "--cant-base", "1676", "--two-point",
-                 "--output", str(tmp_path / "out")])  # fmt: skip
-    _, err = capsys.readouterr()
-    assert code == 2 and err.strip().count("\n") == 0 and "--two-point" in err
-    assert not (tmp_path / "out").exists()
-
-
 def test_the_hertz_springs_and_the_two_point_band_are_the_readmes():
     """Each point's linearised Hertz stiffness 1.5 N0 / delta0 at the static load (the
     README's 1.46 GN/m on the tread, 0.87 GN/m on the flange root, an approach of about

@@ -3,7 +3,7 @@ are those of the library's routes (the fold from a ramp's cycle, the Hopf point,
 kind), its figure is drawn, and the command refuses it without profiles."""
 
 import pytest
-from conftest import branch, needs_compiler, run, wheelset
+from conftest import branch, needs_compiler, wheelset
 
 from railsym.hunting.fold import Search
 from railsym.present.hunting import HuntingOptions, hunting_section
@@ -64,11 +64,3 @@ def test_the_section_seeks_its_hopf_point_in_the_reports_speed_range():
     assert "its Hopf point sought in 5-400 km/h" in text
     assert "No nonlinear critical speed: no Hopf point of the linear model in 5-400 km/h" in text
     assert not figures
-
-
-def test_report_nonlinear_needs_profiles(tmp_path, capsys):
-    code, out, err = run(
-        capsys, "report", "--model", "icf37", "--nonlinear", "--output", str(tmp_path / "r")
-    )
-    assert code == 2 and "needs profiles" in err and len(err.strip().splitlines()) == 1
-    assert not (tmp_path / "r").exists()

@@ -4,8 +4,6 @@ poses and motion bound are what their docstrings say, the page's data are railsy
 at each speed with the locus's tracking, and the page is self-contained and small. The
 browser tests are in test_viewer_browser.py."""
 
-import contextlib
-import io
 import json
 import re
 import time
@@ -13,11 +11,11 @@ import time
 import numpy as np
 import pytest
 import sympy as sp
+from conftest import embedded_data
 from scipy.spatial.transform import Rotation
 
 import railsym
 from generator import models
-from railsym.cli import main
 from railsym.present import scene as drawing
 from railsym.present import viewer
 
@@ -160,16 +158,9 @@ def test_a_mode_is_followed_along_the_locus_tracking(coach, data):
             assert min(abs(tracked[j] - value), abs(tracked[j] - value.conjugate())) < 1e-9
 
 
-def _embedded(html):
-    match = re.search(
-        r'<script type="application/json" id="railsym-data">(.*?)</script>', html, re.S
-    )
-    return json.loads(match.group(1))
-
-
 def test_the_page_is_self_contained_and_carries_its_data(data):
     html = viewer.page_html(data)
-    assert _embedded(html) == json.loads(json.dumps(data))
+    assert embedded_data(html) == json.loads(json.dumps(data))
     assert not re.search(r"https?://|\bsrc=|\bhref=|@import|url\(", html)
     assert "</" not in (viewer.PAGE / "viewer.js").read_text()  # it is inlined in <script>
     assert html.count("<script") == 2  # the data and the viewer, nothing loaded
@@ -180,7 +171,7 @@ def test_a_name_with_markup_cannot_end_the_data_block(data):
     marked["title"] = "</script><script>alert(1)</script>"
     html = viewer.page_html(marked)
     assert html.count("</script>") == 2
-    assert _embedded(html)["title"] == marked["title"]
+    assert embedded_data(html)["title"] == marked["title"]
 
 
 def test_icf37_at_ten_speeds_is_well_under_two_megabytes(coach, tmp_path):
@@ -194,50 +185,6 @@ def test_icf37_at_ten_speeds_is_well_under_two_megabytes(coach, tmp_path):
     print(f"icf37, 10 speeds: {path.stat().st_size / 1e3:.0f} kB in {seconds:.2f} s")
 
 
-def _run(argv):
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = main(argv)
-    return code, out.getvalue(), err.getvalue()
-
-
-def test_view_writes_one_page_with_the_speeds_asked_for(tmp_path):
-    page = tmp_path / "pages" / "modes.html"
-    code, out, err = _run(
-        ["view", "--model", "wheelset_restrained", "--speed", "90", "--speeds", "50", "120",
-         "--output", str(page), "--json"]
-    )  # fmt: skip
-    assert code == 0, err
-    answer = json.loads(out)
-    assert answer["page"] == str(page) and page.is_file()
-    assert answer["speeds_km_h"] == [50.0, 90.0, 120.0]
-    data = _embedded(page.read_text())
-    assert data["initial"] == 1 and len(data["speeds"]) == 3
-
-
-@pytest.mark.parametrize(
-    "argv, message",
-    [
-        (["--points", "4"], "--points has no effect without --speed-range"),
-        (["--output", "page.txt"], "the page is an HTML file"),
-        (["--speeds", *map(str, range(10, 530, 10))], "at most 50"),
-        (["--speeds", "100", "--speed-range", "50", "200"], "not allowed with"),
-    ],
-)
-def test_view_refuses_bad_input_in_one_line(tmp_path, monkeypatch, argv, message):
-    monkeypatch.chdir(tmp_path)
-    code, _, err = _run(["view", "--model", "wheelset_restrained", *argv])
-    assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
-    assert not list(tmp_path.iterdir())
-
-
-def test_a_dry_run_writes_nothing(tmp_path):
-    page = tmp_path / "out" / "modes.html"
-    code, out, _ = _run(["--dry-run", "view", "--speed-range", "50", "300", "--output", str(page)])
-    assert code == 0 and "dry run" in out
-    assert not (tmp_path / "out").exists()
-
-
 def test_the_report_links_the_page_and_shows_a_still_of_the_critical_mode(coach, tmp_path):
     from railsym.present.output import OutputFolder
     from railsym.present.report import PAGE_SPEEDS, ReportOptions, build
@@ -248,7 +195,7 @@ def test_the_report_links_the_page_and_shows_a_still_of_the_critical_mode(coach,
     text = build(coach, OutputFolder(tmp_path), options=options).read_text()
     assert "[modes.html](modes.html)" in text and "![mode losing stability first]" in text
     assert (tmp_path / "critical_mode.png").stat().st_size > 10_000
-    data = _embedded((tmp_path / "modes.html").read_text())
+    data = embedded_data((tmp_path / "modes.html").read_text())
     speeds = np.array([s["speed_km_h"] for s in data["speeds"]]) * KMH
     locus = np.linspace(*options.speed_range, options.points)
     assert len(speeds) == PAGE_SPEEDS + 1 and options.speed in speeds

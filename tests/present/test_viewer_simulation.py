@@ -4,17 +4,13 @@ histories at those frames, in the scene's wheel order; a diverged run carries it
 the page is self-contained and stays under 2 MB at the frame cap. The browser tests are
 in test_viewer_browser.py."""
 
-import contextlib
-import io
-import json
 import re
 
 import numpy as np
 import pytest
-from conftest import needs_compiler
+from conftest import embedded_data, needs_compiler
 
 import railsym
-from railsym.cli import main
 from railsym.errors import InputError
 from railsym.nonlinear import NonlinearVehicle, results, simulate
 from railsym.present import scene as drawing
@@ -91,13 +87,6 @@ def test_the_page_plays_the_runs_own_states_and_forces(run, columns):
     assert history["event"] is None and history["run"]["contact"] == "cone on knife edge"
 
 
-def _embedded(html):
-    match = re.search(
-        r'<script type="application/json" id="railsym-data">(.*?)</script>', html, re.S
-    )
-    return json.loads(match.group(1))
-
-
 @needs_compiler
 def test_the_page_is_self_contained_and_small(run, columns, tmp_path):
     path = viewer.write_simulation_page(run, OutputFolder(tmp_path), columns=columns)
@@ -107,7 +96,7 @@ def test_the_page_is_self_contained_and_small(run, columns, tmp_path):
     for script in ("viewer.js", "modes.js", "simulation.js"):
         assert "</" not in (viewer.PAGE / script).read_text()  # they are inlined in <script>
     assert html.count("<script") == 2
-    assert _embedded(html)["history"]["time_s"][-1] == pytest.approx(10.0)
+    assert embedded_data(html)["history"]["time_s"][-1] == pytest.approx(10.0)
     assert "function setFrame" in html and "function selectMode" not in html
     assert path.stat().st_size < 300_000
     print(f"icf37, 10 s at 50 frames/s: {path.stat().st_size / 1e3:.0f} kB")
@@ -119,7 +108,7 @@ def test_a_run_at_the_frame_cap_stays_under_two_megabytes(tmp_path):
     duration = 1.2 * viewer.MAX_FRAMES / viewer.FRAME_RATE_HZ
     sim = simulate(coach, speed=200 * KMH, duration=duration, kick=3e-3)
     path = viewer.write_simulation_page(sim, OutputFolder(tmp_path))
-    history = _embedded(path.read_text())["history"]
+    history = embedded_data(path.read_text())["history"]
     assert viewer.MAX_FRAMES - 1 <= len(history["time_s"]) <= viewer.MAX_FRAMES
     assert history["frame_rate_hz"] < viewer.FRAME_RATE_HZ
     assert path.stat().st_size < 2_000_000
@@ -136,37 +125,3 @@ def test_a_diverged_run_carries_its_event_to_the_last_frame():
     assert history["event"] == sim.event.as_dict()
     assert history["time_s"][-1] == pytest.approx(sim.time[-1], abs=1e-6)
     assert history["time_s"][-1] < 20.0
-
-
-def _run(*argv):
-    out, err = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
-        code = main(list(argv))
-    return code, out.getvalue(), err.getvalue()
-
-
-@needs_compiler
-def test_simulate_view_writes_the_page_beside_the_runs_files(tmp_path):
-    out = tmp_path / "run"
-    code, text, err = _run(
-        "simulate", "--model", "icf37", "--speed", "200", "--duration", "2", "--kick", "2mm",
-        "--view", "--no-plots", "--json", "--quiet", "--output", str(out),
-    )  # fmt: skip
-    assert code == 0, err
-    assert sorted(p.name for p in out.iterdir()) == [
-        "histories.csv",
-        "simulation.html",
-        "summary.json",
-    ]
-    assert str(out / "simulation.html") in json.loads(text)["files"]
-    history = _embedded((out / "simulation.html").read_text())["history"]
-    assert len(history["time_s"]) == 2 * viewer.FRAME_RATE_HZ + 1
-
-
-def test_simulate_view_dry_run_writes_nothing(tmp_path):
-    out = tmp_path / "run"
-    code, text, _ = _run(
-        "--dry-run", "simulate", "--model", "icf37", "--view", "--output", str(out)
-    )
-    assert code == 0 and "dry run" in text
-    assert not out.exists()

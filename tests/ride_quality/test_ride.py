@@ -3,19 +3,16 @@ oscillator and the wheelbase filter of a two-axle body, both built from the bloc
 floor-point kinematics against the generator's, Parseval against a time-domain
 simulation, the state-space form, and the command."""
 
-import json
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
 import sympy as sp
-from conftest import run, vehicle
 
 import railsym
 from generator.blocks import GROUND, CreepCoefficients, TrackSupport
 from generator.derive import derive
 from generator.model import Model
-from railsym.cli import main
 from railsym.ride_quality import response as ride
 from railsym.units import KMH
 from railsym.vehicle.vehicle import Block
@@ -198,30 +195,25 @@ def test_floor_point_kinematics_are_the_generators():
     assert np.allclose(np.outer(rows[0], rows[0]) + np.outer(rows[1], rows[1]), K, atol=1e-12)
 
 
-@pytest.fixture(scope="module")
-def coach():
-    return vehicle("icf37")
-
-
-def test_parseval_time_domain_equals_frequency_domain(coach):
+def test_parseval_time_domain_equals_frequency_domain(ride_coach):
     """RMS floor accelerations of a simulation over synthesised profiles (same spectra)
     equal the frequency-domain ones within 3 % (they agree to about 0.1 %)."""
     speed = 80 * KMH
-    frequency = ride.ride(coach, speed, "fra-4", count=3000)
-    simulated = ride.time_domain_rms(coach, speed, "fra-4", length=3000.0)
+    frequency = ride.ride(ride_coach, speed, "fra-4", count=3000)
+    simulated = ride.time_domain_rms(ride_coach, speed, "fra-4", length=3000.0)
     assert np.allclose(simulated, frequency.rms, rtol=0.03)
 
 
-def test_modal_sum_equals_the_direct_solve(coach, monkeypatch):
+def test_modal_sum_equals_the_direct_solve(ride_coach, monkeypatch):
     """The modal sum over the vehicle's blocks, and the block-by-block direct solve, both
     equal one dense solve of all coordinates (which knows nothing of the blocks)."""
     # the fallback to the direct solve off: the modal sum itself is what is compared
     monkeypatch.setattr(ride, "MODAL_CHECK_TOLERANCE", np.inf)
     speed = 120 * KMH
-    where = ride.layout(coach)
-    system = ride.excited(coach, speed, where)
+    where = ride.layout(ride_coach)
+    system = ride.excited(ride_coach, speed, where)
     assert len(system.blocks) > 1  # the coach's decoupled blocks are what is exercised
-    rows = ride.output_rows(where, ride.default_points(coach), coach.n).reshape(-1, 37)
+    rows = ride.output_rows(where, ride.default_points(ride_coach), ride_coach.n).reshape(-1, 37)
     f = np.geomspace(0.1, 30, 300)
     dense = dense_transfer(system, f)
     scale = np.abs(dense).max()
@@ -231,44 +223,44 @@ def test_modal_sum_equals_the_direct_solve(coach, monkeypatch):
     assert np.allclose(modal, direct, rtol=1e-7, atol=1e-9 * np.abs(direct).max())
 
 
-def test_geometry_comes_from_the_model(coach):
+def test_geometry_comes_from_the_model(ride_coach):
     """Delays and rails from the generated geometry: wheelsets 2 x semi-wheelbase apart in
     a bogie, bogies 2 x semi-centre-distance apart, left rails at y > 0."""
-    where = ride.layout(coach)
+    where = ride.layout(ride_coach)
     xs = sorted(set(np.round(where.x, 9)), reverse=True)
-    l_b, l_w = coach["semi_bogie_centre_distance"], coach["semi_wheelbase"]
+    l_b, l_w = ride_coach["semi_bogie_centre_distance"], ride_coach["semi_wheelbase"]
     assert xs == pytest.approx([l_b + l_w, l_b - l_w, -l_b + l_w, -l_b - l_w])
-    bodies, inputs = coach.geometry()
-    left = [i.name.split(".")[1].startswith("left") for i in coach.meta.inputs]
+    bodies, inputs = ride_coach.geometry()
+    left = [i.name.split(".")[1].startswith("left") for i in ride_coach.meta.inputs]
     assert list(inputs[:, 1] > 0) == left
-    assert bodies["car_body"][2] == coach["car_body_cg_height"]
+    assert bodies["car_body"][2] == ride_coach["car_body_cg_height"]
 
 
-def test_state_space_has_the_same_frequency_response(coach):
+def test_state_space_has_the_same_frequency_response(ride_coach):
     from scipy.signal import StateSpace
 
     speed = 80 * KMH
-    system = railsym.state_space(coach, speed)
+    system = railsym.state_space(ride_coach, speed)
     assert isinstance(system, StateSpace)
     f = np.array([0.7, 3.0])
     w = 2 * np.pi * f
     A, B, C, D = system.A, system.B, system.C, system.D
-    M, Cd, K = coach.matrices(speed)
-    Fd, Fv = coach.input_matrices()
+    M, Cd, K = ride_coach.matrices(speed)
+    Fd, Fv = ride_coach.input_matrices()
     for wk in w:
         from_ss = (C @ np.linalg.solve(1j * wk * np.eye(A.shape[0]) - A, B) + D)[:37]
         direct = np.linalg.solve(K - wk**2 * M + 1j * wk * Cd, Fd + 1j * wk * Fv)
         assert np.allclose(from_ss, direct, rtol=1e-8, atol=1e-10 * np.abs(direct).max())
 
 
-def test_ride_indices_grow_with_a_rougher_track(coach):
-    smooth = ride.ride(coach, 100 * KMH, "fra-6")
-    rough = ride.ride(coach, 100 * KMH, "fra-4")
+def test_ride_indices_grow_with_a_rougher_track(ride_coach):
+    smooth = ride.ride(ride_coach, 100 * KMH, "fra-6")
+    rough = ride.ride(ride_coach, 100 * KMH, "fra-4")
     assert np.all(rough.sperling > smooth.sperling) and np.all(rough.iso > smooth.iso)
     assert np.all(rough.iso <= rough.rms)  # the weightings are at most 1 in the band
 
 
-def test_a_track_table_of_one_component_rides_on_that_one(coach, tmp_path):
+def test_a_track_table_of_one_component_rides_on_that_one(ride_coach, tmp_path):
     """A user table of fra-4's vertical profile only: the components it lacks are zero and
     the result says so. The floor points (all at y = 0) then move vertically as on fra-4
     (its cross-level and alignment are antisymmetric: they do not move them vertically)
@@ -281,8 +273,8 @@ def test_a_track_table_of_one_component_rides_on_that_one(coach, tmp_path):
     rows = np.column_stack([omega, SPECTRA["fra-4"].psd("vertical", omega)])
     lines = [f"{float(w)!r},{float(s)!r}" for w, s in rows]
     table.write_text("wavenumber_rad_per_m,vertical_m2_per_rad_per_m\n" + "\n".join(lines))
-    given = ride.ride(coach, 100 * KMH, str(table))
-    full = ride.ride(coach, 100 * KMH, "fra-4")
+    given = ride.ride(ride_coach, 100 * KMH, str(table))
+    full = ride.ride(ride_coach, 100 * KMH, "fra-4")
     assert given.missing == ("alignment", "cross_level")
     assert "no alignment, cross_level spectrum: taken as zero" in given.table_lines()[-1]
     assert given.as_dict()["track_components_missing"] == ["alignment", "cross_level"]
@@ -290,117 +282,12 @@ def test_a_track_table_of_one_component_rides_on_that_one(coach, tmp_path):
     assert np.all(given.rms[:, 1] == 0) and np.all(full.rms[:, 1] > 0.1)
 
 
-def test_ride_command(tmp_path, capsys):
-    out = tmp_path / "ride"
-    assert (
-        main(
-            [
-                "--quiet",
-                "ride",
-                "--model",
-                "icf37",
-                "--speed",
-                "80",
-                "--track",
-                "fra-4",
-                "--output",
-                str(out),
-            ]
-        )
-        == 0
-    )
-    text = capsys.readouterr().out
-    assert "Sperling Wz" in text and "over front bogie" in text
-    assert (out / "ride_psd.png").stat().st_size > 0
-    header = (out / "ride_psd.csv").read_text().splitlines()[0]
-    assert "(m/s^2)^2/Hz" in header
-    assert (
-        main(
-            [
-                "--quiet",
-                "ride",
-                "--speeds",
-                "60",
-                "120",
-                "--step",
-                "30",
-                "--json",
-                "--points",
-                "seat=5,1,1.6",
-                "--output",
-                str(out),
-            ]
-        )
-        == 0
-    )
-    record = json.loads(capsys.readouterr().out)
-    assert [r["speed_km_h"] for r in record["results"]] == [60, 90, 120]
-    assert record["results"][0]["points"][0]["name"] == "seat"
-    assert (out / "ride.csv").read_text().count("\n") == 1 + 3 * 2
-
-
-@pytest.mark.parametrize(
-    "args, message",
-    [
-        (["--track", "fra-9"], "unknown track 'fra-9'"),
-        (["--points", "seat=1,2"], "--points: 'seat=1,2': expected NAME=x,y,z"),
-        (["--band", "5", "1"], "frequency band must be 0 < low < high"),
-        (["--speeds", "100", "50"], "--speeds: MIN must be below MAX"),
-    ],
-)
-def test_ride_input_errors(tmp_path, capsys, args, message):
-    try:
-        code = main(["--quiet", "ride", *args, "--output", str(tmp_path / "out")])
-    except SystemExit as usage:  # a value of the wrong kind: argparse's exit
-        code = usage.code
-    err = capsys.readouterr().err
-    assert code == 2 and message in err and len(err.strip().splitlines()) == 1
-    assert not (tmp_path / "out").exists()  # nothing written
-
-
-def test_ride_refuses_a_speed_where_the_linear_model_is_unstable(coach, tmp_path, capsys):
-    """Above the linear critical speed (icf37: 439.5 km/h) the response grows without
-    bound: no PSD is a stationary one. The API, the CLI and the report refuse, naming the
-    unstable mode and its growth rate."""
-    with pytest.raises(railsym.UnstableError) as refused:
-        ride.ride(coach, 480 * KMH, "fra-4", count=50)
-    assert refused.value.growth > 0 and "bogie frames lateral" in refused.value.mode
-    assert "Re λ = +" in str(refused.value) and "480 km/h" in str(refused.value)
-    code, out, err = run(
-        capsys, "ride", "--model", "icf37", "--speed", "480", "--output", str(tmp_path / "a")
-    )
-    assert code == 1 and "unstable" in err and len(err.strip().splitlines()) == 1
-    assert not (tmp_path / "a").exists()
-    ride.ride(coach, 420 * KMH, "fra-4", count=50)  # stable below: answered
-
-
-def test_ride_against_speed_answers_the_stable_part_and_names_the_rest(tmp_path, capsys):
-    out = tmp_path / "r"
-    code, text, err = run(
-        capsys, "--quiet", "ride", "--model", "icf37", "--speeds", "400", "460", "--step",
-        "20", "--frequencies", "50", "--json", "--output", str(out),
-    )  # fmt: skip
-    record = json.loads(text)
-    assert code == 1 and "no ride response at 440, 460 km/h" in err
-    assert [r["speed_km_h"] for r in record["results"]] == [400, 420]
-    assert [u["speed_km_h"] for u in record["unstable"]] == [440, 460]
-    assert all(u["growth_1_s"] > 0 and u["mode"] for u in record["unstable"])
-    rows = (out / "ride.csv").read_text().splitlines()[1:]
-    assert {r.split(",")[0] for r in rows} == {"400", "420"}
-    assert (out / "ride.png").stat().st_size > 0
-    code, _, err = run(
-        capsys, "ride", "--model", "icf37", "--speeds", "460", "480", "--step", "20",
-        "--output", str(tmp_path / "none"),
-    )  # fmt: skip
-    assert code == 1 and "unstable" in err and not (tmp_path / "none").exists()
-
-
-def test_the_ride_figure_shades_the_speeds_without_a_response(coach):
+def test_the_ride_figure_shades_the_speeds_without_a_response(ride_coach):
     from matplotlib.patches import Rectangle
 
     from railsym.present.plots import ride_speed_figure
 
-    found = ride.ride_against_speed(coach, np.array([400, 420, 440, 460]) * KMH, "fra-4",
+    found = ride.ride_against_speed(ride_coach, np.array([400, 420, 440, 460]) * KMH, "fra-4",
                                     count=50)  # fmt: skip
     figure = ride_speed_figure(found)
     spans = [p for p in figure.axes[0].patches if isinstance(p, Rectangle)]
@@ -408,17 +295,8 @@ def test_the_ride_figure_shades_the_speeds_without_a_response(coach):
     assert spans[0].get_x() == pytest.approx(430) and spans[1].get_x() == pytest.approx(450)
 
 
-def test_the_report_says_why_it_has_no_ride_section_above_the_critical_speed(coach):
+def test_the_report_says_why_it_has_no_ride_section_above_the_critical_speed(ride_coach):
     from railsym.present.report import ReportOptions, _ride
 
-    lines = _ride(coach, ReportOptions(speed=480 * KMH, track="fra-4"), {})
+    lines = _ride(ride_coach, ReportOptions(speed=480 * KMH, track="fra-4"), {})
     assert lines[0] == "## Ride at 480 km/h" and "unstable" in lines[2]
-
-
-@pytest.mark.parametrize("point", ["seat=500,0,1.6", "seat=0,2,1.6", "seat=0,0,-0.1"])
-def test_a_ride_point_lies_on_the_car_body(tmp_path, capsys, point):
-    code, _, err = run(
-        capsys, "ride", "--model", "icf37", "--points", point, "--output", str(tmp_path / "o")
-    )
-    assert code == 2 and "lies off the car body" in err and "21.337 m long" in err
-    assert not (tmp_path / "o").exists()

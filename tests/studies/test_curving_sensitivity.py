@@ -6,30 +6,21 @@ bad input in one line with exit status 2, writing nothing."""
 
 from __future__ import annotations
 
-import fnmatch
-import json
 from types import SimpleNamespace
 
 import numpy as np
 import pytest
-from conftest import load, random_parameters
+from conftest import SENSITIVITY_CONTACT, SENSITIVITY_CURVE, load, random_parameters
 
-from railsym.cli import main
-from railsym.curving.curve import SteadyCurve
 from railsym.curving.results import curving_result
 from railsym.curving.steady import CurvingProblem, Solution, steady_curving
 from railsym.nonlinear.parts import Parts
-from railsym.nonlinear.system import Contact, NonlinearVehicle, Profiles
+from railsym.nonlinear.system import NonlinearVehicle
 from railsym.studies.curving_sensitivity import _Candidates, _objective, curving_sensitivity
 from railsym.studies.tradeoff import OBJECTIVES, curve_objectives
-from railsym.units import KMH
 from railsym.vehicle.generated import wheel_rail
 from railsym.vehicle.vehicle import load as load_vehicle
 
-CURVE = SteadyCurve(600.0, 75.0, 80 * KMH)
-#: railsym curving's contact on S1002/60E1 (its default law, friction and smoothing).
-CONTACT = Contact(profiles=Profiles("S1002", "60E1", "standard"), creep="shen-hedrick-elkins",
-                  friction=0.4, surface=None, smoothing=0.5e-3)  # fmt: skip
 #: A suspension stiffness, a mass, a creep coefficient and the creep law's friction.
 PARAMETERS = ("primary_lateral_stiffness", "car_body_mass", "creep_lateral", "friction")
 #: Relative step of the central differences: small enough that no wheel's shift crosses
@@ -89,7 +80,7 @@ def test_the_generated_parameter_derivatives_equal_differences(name):
 def test_the_contact_sensitivity_equals_differences(law):
     """d OUTPUTS / d (pose, QUANTITIES, the law's parameters) of the generated contact."""
     friction = None if law == "linear" else 0.35
-    nonlinear = CONTACT.on(load_vehicle("icf37"))
+    nonlinear = SENSITIVITY_CONTACT.on(load_vehicle("icf37"))
     nonlinear = NonlinearVehicle(nonlinear.linear, table=nonlinear.table, creep=law,
                                  friction=friction, surface="dry" if law == "polach" else None,
                                  contact_smoothing=0.5e-3)  # fmt: skip
@@ -129,10 +120,12 @@ def _polished(problem, q):
 
 def _objectives(nonlinear, q):
     """CurveObjectives of the vehicle re-solved on CURVE from q (Newton, then polished)."""
-    problem = CurvingProblem(nonlinear, CURVE)
+    problem = CurvingProblem(nonlinear, SENSITIVITY_CURVE)
     found, _ = problem.newton(q, 1.0)
     assert found is not None
-    solution = Solution(nonlinear, CURVE, _polished(problem, found), 1.0, True, "", 0, "nonlinear")
+    solution = Solution(
+        nonlinear, SENSITIVITY_CURVE, _polished(problem, found), 1.0, True, "", 0, "nonlinear"
+    )
     return curve_objectives(curving_result(solution))
 
 
@@ -165,13 +158,15 @@ def test_gradients_of_curving_objectives_equal_central_differences(law):
     suspension stiffness, a mass, a creep coefficient and the friction equals the central
     difference of the re-solved equilibrium to 1e-5 relative (Polach: its contact
     ellipse differenced, as the method says)."""
-    nonlinear = CONTACT.on(load_vehicle("icf37"))
+    nonlinear = SENSITIVITY_CONTACT.on(load_vehicle("icf37"))
     if law == "polach":
         nonlinear = NonlinearVehicle(nonlinear.linear, table=nonlinear.table, creep="polach",
                                      friction=0.4, surface="dry",
                                      contact_smoothing=0.5e-3)  # fmt: skip
-    solution = steady_curving(nonlinear, CURVE)
-    found = curving_sensitivity(nonlinear, CURVE, parameters=PARAMETERS, solution=solution)
+    solution = steady_curving(nonlinear, SENSITIVITY_CURVE)
+    found = curving_sensitivity(
+        nonlinear, SENSITIVITY_CURVE, parameters=PARAMETERS, solution=solution
+    )
     assert ("semi_axes" in found.method) == (law == "polach")
     rigid = solution.vehicle
     central = _central_elasticities(rigid, solution.q, PARAMETERS)
@@ -192,8 +187,8 @@ def test_gradients_of_curving_objectives_equal_central_differences(law):
 
 
 def test_what_is_not_differentiated_says_why():
-    nonlinear = CONTACT.on(load_vehicle("icf37"))
-    found = curving_sensitivity(nonlinear, CURVE, objectives=["attack"])
+    nonlinear = SENSITIVITY_CONTACT.on(load_vehicle("icf37"))
+    found = curving_sensitivity(nonlinear, SENSITIVITY_CURVE, objectives=["attack"])
     rows = {r.parameter: r for r in found.objectives["attack"].rows}
     assert set(rows) == set(load_vehicle("icf37").model.parameter_names) | {"friction"}
     assert rows["track_rail_lateral_stiffness"].note == "laterally rigid track on a curve"
@@ -222,77 +217,3 @@ def test_a_tie_with_different_gradients_is_a_kink_and_a_kinked_state_no_answer()
     derivatives.kinks = ("w sits on a contact-point jump of the table (smooth it)",)
     answer = _objective("attack", tied, derivatives, [0, 1])
     assert "jump" in answer.why and all(r.elasticity is None for r in answer.rows)
-
-
-def test_an_equilibrium_on_a_contact_point_jump_has_no_elasticities(capsys, tmp_path):
-    """On the unsmoothed table the leading wheels of the 600 m curve sit between the
-    flange root's and the tread's contact points (tan gamma 0.30 to 0.13 within one
-    0.05 mm cell): two-point contact, where the objectives kink."""
-    rough = Contact(profiles=CONTACT.profiles, creep=CONTACT.creep, friction=0.4,
-                    surface=None, smoothing=0.0)  # fmt: skip
-    found = curving_sensitivity(rough.on(load_vehicle("icf37")), CURVE)
-    for answer in found.objectives.values():
-        assert "front_leading_wheelset.right_contact sits on a contact-point jump" in answer.why
-        assert all(r.elasticity is None for r in answer.rows)
-    out_dir = tmp_path / "out"
-    code, _, err = sensitivity_cli(capsys, *CLI_CURVE, "--contact-smoothing", "0", "--output",
-                                   str(out_dir))  # fmt: skip
-    assert code == 1 and "is not differentiable here" in err and "contact-point jump" in err
-    assert not out_dir.exists()
-
-
-def sensitivity_cli(capsys, *argv):
-    code = main(["sensitivity", *argv])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-CLI_CURVE = ["--model", "icf37", "--wheel", "S1002", "--rail", "60E1", "--gauge", "standard",
-             "--curve", "R=600,cant=75mm,speed=80"]  # fmt: skip
-
-
-def test_sensitivity_of_a_curving_objective_on_the_command_line(capsys, tmp_path):
-    code, out, err = sensitivity_cli(capsys, *CLI_CURVE, "--objective", "attack",
-                                     "--parameters", "primary_l*", "friction", "--json",
-                                     "--output", str(tmp_path))  # fmt: skip
-    assert code == 0, err
-    answer = json.loads(out)
-    (objective,) = answer["objectives"]
-    assert objective["objective"] == "attack" and objective["unit"] == "mrad"
-    assert objective["differentiable"] and answer["method"].startswith("exact")
-    names = [r["parameter"] for r in objective["elasticities"]]
-    model = load_vehicle("icf37").model.parameter_names
-    assert set(names) == {n for n in model if fnmatch.fnmatchcase(n, "primary_l*")} | {"friction"}
-    assert "primary_lateral_stiffness" in names
-    library = curving_sensitivity(CONTACT.on(load_vehicle("icf37")), CURVE, objectives=["attack"])
-    expected = {r.parameter: r.elasticity for r in library.objectives["attack"].rows}
-    for row in objective["elasticities"]:
-        assert row["elasticity"] == pytest.approx(expected[row["parameter"]], rel=1e-9)
-    sizes = [abs(r["elasticity"]) for r in objective["elasticities"]]
-    assert sizes == sorted(sizes, reverse=True)
-    assert (tmp_path / "curving_sensitivity.csv").exists()
-    assert (tmp_path / "curving_sensitivity.png").exists()
-    code, out, _ = sensitivity_cli(capsys, *CLI_CURVE, "--output", str(tmp_path))
-    assert code == 0 and "largest wear number T gamma" in out and "friction" in out
-
-
-@pytest.mark.parametrize(
-    ("argv", "message"),
-    [
-        ([*CLI_CURVE, "--step", "0.1"], "--step has no effect with --curve"),
-        (["--model", "icf37", "--objective", "attack"], "--objective has no effect without"),
-        ([*CLI_CURVE, "--parameters", "primary_lateral_stifness"], "did you mean"),
-        ([*CLI_CURVE, "--curve", "R=700,cant=0,speed=50"], "--curve given twice"),
-        ([*CLI_CURVE, "--amplitude", "3"], "--amplitude has no effect"),
-        ([*CLI_CURVE[:8], "--curve", "R=100,cant=0,speed=50"], "below 150 m"),
-        (["--model", "bogie_rigid", "--creep-law", "linear", "--cant-base", "1500",
-          "--curve", "R=600,cant=0,speed=50"], "each axle on its own body"),
-    ],
-)  # fmt: skip
-def test_bad_input_is_refused_in_one_line_and_nothing_is_written(capsys, tmp_path, argv, message):
-    out_dir = tmp_path / "out"
-    code, out, err = sensitivity_cli(capsys, *argv, "--output", str(out_dir))
-    assert code == 2
-    assert message in err and len(err.strip().splitlines()) == 1 and "Traceback" not in err
-    assert "--linear" not in err
-    assert not out_dir.exists()

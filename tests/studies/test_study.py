@@ -3,7 +3,7 @@
 import fcntl
 
 import pytest
-from conftest import interruptible, vehicle
+from conftest import vehicle
 
 from railsym.errors import ParameterError
 from railsym.studies import study
@@ -100,35 +100,6 @@ def test_a_huge_grid_is_refused_with_its_size(small):
         study.design(wheelset, "grid", many, levels=15)
 
 
-@pytest.mark.slow
-def test_ctrl_c_on_a_dask_cluster_is_one_line(tmp_path):
-    """Workers ignore Ctrl-C and the cluster shuts down quietly: one line, and how to
-    resume (before: about 110 lines of Dask tracebacks)."""
-    pytest.importorskip("dask.distributed")
-    import signal
-    import time
-
-    out = tmp_path / "study"
-    proc = interruptible(
-        [
-            *("study", "--model", "icf37", "--samples", "4000", "--vary", "primary_*=20%"),
-            *("--scheduler", "local", "--workers", "2", "--output", str(out)),
-        ]
-    )
-    # interrupt once the first chunk is written: the cluster is at work on the next ones
-    csv = out / "study.csv"
-    deadline = time.time() + 60
-    while time.time() < deadline and proc.poll() is None:
-        if csv.exists() and len(csv.read_text().splitlines()) > 1:
-            break
-        time.sleep(0.05)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130
-    lines = [x for x in err.strip().splitlines() if "cannot compile" not in x]  # no CC
-    assert lines == ["railsym: interrupted; rerun the same command to resume"]
-
-
 def test_parquet_holds_the_csv_rows_typed(small, tmp_path):
     pq = pytest.importorskip("pyarrow.parquet")
     import csv
@@ -192,21 +163,6 @@ def test_parquet_without_pyarrow_is_one_line_and_writes_nothing(small, tmp_path,
     with pytest.raises(ParameterError, match=r"needs pyarrow.*railsym\[parquet\]"):
         run(small, tmp_path / "out", table="parquet")
     assert not (tmp_path / "out").exists()
-
-
-def test_study_command_writes_parquet(tmp_path):
-    pytest.importorskip("pyarrow.parquet")
-    import json
-
-    from railsym.cli import main
-
-    argv = ["study", "--model", "wheelset_restrained", "--samples", "3", "--quiet"]
-    argv += ["--vary", "restraint_*=20%", "--format", "parquet", "--json"]
-    assert main([*argv, "--output", str(tmp_path)]) == 0
-    import pyarrow.parquet as pq
-
-    assert pq.read_table(tmp_path / "study.parquet").num_rows == 3
-    assert json.loads((tmp_path / "study.json").read_text())["rows"] == 3
 
 
 def test_the_lowest_critical_speed_is_read_back_from_either_table(small, tmp_path):
