@@ -9,6 +9,7 @@ import pytest
 from conftest import ROOT
 
 import railsym
+from railsym import cli
 
 SRC = ROOT / "src" / "railsym"
 #: The rooms, lowest first: a module may import its own room and the rooms before it.
@@ -67,6 +68,80 @@ def test_a_room_imports_only_the_rooms_below_it(path):
         other = _room(name)
         assert other in LAYERS, f"{path} imports {name}: not a room"
         assert other == own or LAYERS[other] < LAYERS[own], f"{path} ({own}) imports {name}"
+
+
+TESTS = ROOT / "tests"
+#: The test rooms: one for each of the runtime's (tests/linear/ for src/railsym/linear/),
+#: the generator's, the house's rules and the documents' checks.
+TEST_ROOMS = (set(LAYERS) - {"root"}) | {"generator", "house", "docs"}
+#: The rooms whose tests run the commands: the command line's contract, and the documents'
+#: commands as the documents show them. Every other room asserts through the library.
+COMMAND_ROOMS = {"cli", "docs"}
+#: What runs a command in this process: railsym.cli's main and conftest's wrappers of it.
+COMMAND_RUNNERS = {("railsym.cli", "main"), ("conftest", "run"), ("conftest", "interruptible")}
+
+
+def _runs_commands(source):
+    """Whether a test file runs railsym's commands: it imports main from railsym.cli or
+    conftest's run or interruptible, or starts the module in a process (names
+    railsym.cli in a string that is not a docstring)."""
+    tree = ast.parse(source)
+    docstrings = {
+        id(node.value)
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant)
+    }
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module:
+            module = "railsym.cli" if node.module.startswith("railsym.cli") else node.module
+            if any((module, alias.name) in COMMAND_RUNNERS for alias in node.names):
+                return True
+        if isinstance(node, ast.Constant) and isinstance(node.value, str):
+            if id(node) not in docstrings and cli.__name__ in node.value.split():
+                return True
+    return False
+
+
+def _misplaced_tests(tests):
+    """Test files outside a room folder, and files outside COMMAND_ROOMS that run commands."""
+    found = []
+    for path in sorted(tests.rglob("test_*.py")):
+        where = path.relative_to(tests)
+        if len(where.parts) != 2 or where.parts[0] not in TEST_ROOMS:
+            found.append(f"{where}: not in a room folder (tests/<room>/: {sorted(TEST_ROOMS)})")
+        elif where.parts[0] not in COMMAND_ROOMS and _runs_commands(path.read_text()):
+            found.append(f"{where}: runs a command; command-line tests belong in tests/cli/")
+    return found
+
+
+def test_every_test_file_lives_in_its_room_and_only_cli_and_docs_run_commands():
+    """`make test ROOM=linear` runs the linear room's tests, through the library: a test
+    of what a command prints, refuses or writes lives in tests/cli/."""
+    assert _misplaced_tests(TESTS) == []
+    folders = {p.name for p in TESTS.iterdir() if p.is_dir()}
+    assert folders <= TEST_ROOMS | {"data", "__pycache__"}, folders - TEST_ROOMS
+
+
+@pytest.mark.parametrize(
+    "where, source, misplaced",
+    [
+        ("test_flat.py", "", True),
+        ("nowhere/test_x.py", "", True),
+        ("linear/deeper/test_x.py", "", True),
+        ("linear/test_x.py", "from conftest import load, run\n", True),
+        ("linear/test_x.py", "def f():\n    from railsym.cli import main\n", True),
+        ("linear/test_x.py", "import sys\nARGV = [sys.executable, '-m', 'railsym.cli']\n", True),
+        ("linear/test_x.py", "CMD = f'{exe} -m railsym.cli params | head'\n", True),
+        ("linear/test_x.py", '"""Checks railsym.cli words."""\nfrom conftest import load\n', False),
+        ("linear/test_x.py", "from railsym.cli.options import MAX_CONFLICT_SIZE\n", False),
+        ("cli/test_x.py", "from conftest import run\n", False),
+        ("docs/test_x.py", "from conftest import run\n", False),
+    ],
+)
+def test_the_placement_rule_finds_a_misplaced_test(tmp_path, where, source, misplaced):
+    (tmp_path / where).parent.mkdir(parents=True, exist_ok=True)
+    (tmp_path / where).write_text(source)
+    assert bool(_misplaced_tests(tmp_path)) == misplaced
 
 
 #: How a run's peaks or crossings are found by hand: local maxima by neighbour
