@@ -21,18 +21,23 @@ generate: $(STAMP)
 regenerate: $(STAMP)
 	$(PY) -m generator --force
 
-# The whole suite (CI runs this); test-fast leaves out the tests marked slow.
+# The whole suite (CI runs this); test-fast leaves out the tests marked slow. ROOM=<room>
+# runs one room's tests (tests/<room>/: a room of src/railsym, generator, house, docs, cli).
+ROOMS := $(notdir $(patsubst %/,%,$(filter-out tests/data/ tests/__pycache__/,$(wildcard tests/*/))))
+TESTS := $(if $(ROOM),$(if $(filter $(ROOM),$(ROOMS)),tests/$(ROOM),$(error ROOM=$(ROOM) is no test room; the rooms: $(ROOMS))))
 test: $(STAMP)
-	$(PY) -m pytest
+	$(PY) -m pytest $(TESTS)
 
 test-fast: $(STAMP)
-	$(PY) -m pytest -m "not slow"
+	$(PY) -m pytest -m "not slow" $(TESTS)
 
 # The nonlinear tests once more on the NumPy path a machine without a C compiler takes
 # (CI runs it after make test: the two paths must give the same answers).
-NONLINEAR_TESTS := $(wildcard tests/test_nonlinear*.py tests/test_bifurcation.py \
-	tests/test_simulate_cli.py tests/test_lyapunov.py tests/test_en14363.py \
-	tests/test_creep_laws.py tests/test_hunting_report.py tests/test_two_point.py)
+NONLINEAR_TESTS := $(wildcard tests/nonlinear/test_nonlinear*.py tests/hunting/test_bifurcation.py \
+	tests/studies/test_nonlinear_study.py tests/cli/test_simulate_cli.py \
+	tests/hunting/test_lyapunov.py tests/nonlinear/test_en14363.py tests/contact/test_creep_laws.py \
+	tests/present/test_hunting_report.py tests/nonlinear/test_two_point.py \
+	$(foreach t,bifurcation nonlinear_study en14363 hunting_report two_point,tests/cli/test_$(t)_cli.py))
 test-numpy: $(STAMP)
 	CC=/nonexistent $(PY) -m pytest -p no:warnings $(NONLINEAR_TESTS)
 

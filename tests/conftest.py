@@ -20,7 +20,7 @@ os.environ["RAILSYM_CACHE"] = tempfile.mkdtemp(prefix="railsym-test-cache-")
 
 # One BLAS thread, as the command line runs: importing railsym.cli sets it before NumPy
 # loads (the matrices are small; on two cores a second thread only contends, e.g.
-# tests/test_calibration.py took 28 s with two and 16 s with one)
+# tests/studies/test_calibration.py took 28 s with two and 16 s with one)
 import railsym.cli  # noqa: E402, F401, I001
 
 import numpy as np  # noqa: E402

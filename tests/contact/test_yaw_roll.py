@@ -43,7 +43,7 @@ _TABLES = {}
 
 
 def s1002_on_60e1(name):
-    """S1002 on 60E1 at 1:40, rolling radius 457.5 mm (tests/test_nonlinear.py's pair)."""
+    """S1002 on 60E1 at 1:40, rolling radius 457.5 mm (tests/nonlinear/test_nonlinear.py's pair)."""
     if name not in _TABLES:
         options = dict(SETUPS[name])
         setup = track_setup(

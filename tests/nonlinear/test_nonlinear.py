@@ -59,7 +59,7 @@ def test_with_profiles_the_linearisation_is_the_linear_model_with_the_table_slop
     against yaw. There the rail-head height's derivatives differ (the centred contact
     angle 1.14 deg and its slope instead of the conicity, the crowned rail's curvature,
     the contact's lead under yaw); the profile geometry itself is checked against the
-    exact contact in tests/test_nonlinear_geometry.py."""
+    exact contact in tests/nonlinear/test_nonlinear_geometry.py."""
     v = vehicle("icf37")
     nonlinear = NonlinearVehicle(v, table=table())
     linear = with_table_values(v, table())
@@ -87,7 +87,7 @@ def test_with_profiles_the_linear_model_takes_the_contact_angle_terms_at_amplitu
     rest is a wheelset's roll against its roll (-116191 against -116157 1/s^2 here): the
     crown's own roll stiffness, which the linear model leaves out
     (generator/contact_geometry.py). A wheelset's yaw against its roll agrees since its
-    rolling radius takes the crown's depth (tests/test_yaw_roll.py; the knife edge's
+    rolling radius takes the crown's depth (tests/contact/test_yaw_roll.py; the knife edge's
     r0 phi gave -1051 against -1741 1/s^2 and 8.4e-4)."""
     v = vehicle("icf37")
     nonlinear = NonlinearVehicle(v, table=table())

@@ -1,7 +1,7 @@
 """The stability-curving trade-off (railsym.studies.tradeoff): a front checked by hand on
 the restrained wheelset, whose two objectives the test computes itself (the linear
 critical speed from the wheelset's own equations of motion, the curving attack angle
-from the linear curving closed form of tests/test_curving.py), a reported front no
+from the linear curving closed form of tests/curving/test_curving.py), a reported front no
 point of a dense sample dominates, the non-dominated filter on a table by hand, missing
 values stated and kept off the front, and the refusals.
 
@@ -53,7 +53,7 @@ def _critical_kmh(v, ky):
 
 
 def _attack_mrad(v, ky):
-    """|psi| of the linear curving closed form (tests/test_curving.py)."""
+    """|psi| of the linear curving closed form (tests/curving/test_curving.py)."""
     k = 1 / TRADEOFF_CURVE.radius_m
     f11, f22 = v["creep_longitudinal"], v["creep_lateral"]
     r0, l0, lam = v["rolling_radius"], v["contact_half_distance"], v["conicity"]
@@ -310,7 +310,7 @@ def test_a_two_parameter_front_is_refined_until_a_dense_grid_does_not_dominate_i
 @needs_compiler
 def test_the_nonlinear_critical_speed_is_each_designs_fold(tradeoff_wheelset, tradeoff_folded):
     """The current set's is the fold of its whole branch from the Hopf point (110 orbits,
-    tests/test_bifurcation.py) to 0.1 %; each design's is the fold of its own vehicle
+    tests/hunting/test_bifurcation.py) to 0.1 %; each design's is the fold of its own vehicle
     (the restraint scaled), rising with the restraint, where the attack falls: so the
     stiffest design that states one is the front; the two without a Hopf point in the
     range are missing with the reason and on no front; the curving is the linear

@@ -24,7 +24,7 @@ from .profiles import Profile, make_profile, parse_inclination, read_csv, read_s
 # S1002 section formulas: S in mm from the tape circle, positive towards the field side,
 # F(S) the radius increase in mm. EN 13715 (profile S1002, from UIC 510-2) in the widely
 # reproduced DLR form of its sections A-H; the coefficients reproduce the Manchester
-# benchmark file MBench_S1002_v3.prw to 2e-6 mm (tests/test_contact_profiles.py).
+# benchmark file MBench_S1002_v3.prw to 2e-6 mm (tests/contact/test_contact_profiles.py).
 _B = (0.0, -3.358537058e-2, 1.565681624e-3, -2.810427944e-5, 5.844240864e-8,
       -1.562379023e-8, 5.309217349e-15, -5.957839843e-12, 2.646656573e-13)  # fmt: skip
 _C = (-4.320221063e3, -1.038384026e3, -1.065501873e2, -6.051367875, -2.054332446e-1,

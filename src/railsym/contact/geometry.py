@@ -17,7 +17,7 @@ Two models of the wheelset (keyword `roll`):
   tape-circle points, y_axle + r sin(roll)), the displacement Klingel's kinematics use
   (the contact points do not slip laterally); the axle-centre shift is reported as well.
   The EN 15302 reference cases E1 and E4 agree with both models within the Annex F
-  tolerance (tests/test_contact_en15302.py).
+  tolerance (tests/contact/test_contact_en15302.py).
 
 Method: for all shifts at once, the vertical gap between every wheel sample point and the
 rail (interpolated in a 0.01 mm table) gives the lowest and second-lowest local minimum;

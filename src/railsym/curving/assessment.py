@@ -4,7 +4,7 @@ T-gamma, and the cant relations of a curve (cant deficiency, unbalanced lateral
 acceleration). Pure functions on numbers: the steady-curving solver that yields the wheel
 forces lives beside this module.
 
-Conventions (pinned by tests/test_curving_assessment.py):
+Conventions (pinned by tests/curving/test_curving_assessment.py):
 
 - Y is the lateral force of the wheel on the rail, positive towards the outside of the
   curve (a flanging outer wheel pushes the outer rail outward: Y > 0); Q is the vertical

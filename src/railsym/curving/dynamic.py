@@ -14,7 +14,7 @@ and each axle on its own body (steady._check_stations): a rigid bogie's axles wo
 their own track yaw, which the nonlinear contacts do not take.
 
 On the circular part a run settles on the steady solution of steady_curving for the same
-curve and speed (tests/test_dynamic_curving.py).
+curve and speed (tests/curving/test_dynamic_curving.py).
 """
 
 from __future__ import annotations

@@ -27,7 +27,7 @@ a grid (a smooth field: the cone, or a smoothed table); the differences on the N
 and on a table as computed, whose runs choose their own steps at SHOOTING_RTOL: there Phi
 carried by the variational equations has no error control through the table's steep
 contact jumps, and the restrained wheelset's branch collapsed its steps at 5 mm with it,
-where differences pass (tests/test_bifurcation.py).
+where differences pass (tests/hunting/test_bifurcation.py).
 
 Newton's method on the shooting equations freezes the grid the same way (continuation.py),
 so that its residual too is one smooth function of (x0, T, V).
@@ -62,7 +62,7 @@ GRID_RTOL = 1e-10
 #: jump (a contact table as computed, whose contact point jumps between two rows), a frozen
 #: grid steps across it with an error that depends on where in a step it falls, and the
 #: branch of the restrained wheelset on S1002/60E1 collapses its steps at the jump (0.2 mm)
-#: even at 1e-12; runs of their own at 1e-12 pass it (tests/test_bifurcation.py).
+#: even at 1e-12; runs of their own at 1e-12 pass it (tests/hunting/test_bifurcation.py).
 SHOOTING_RTOL = 1e-12
 #: Most steps a grid may have.
 MAX_GRID = 200_000

@@ -382,7 +382,7 @@ def critical_speed(
     at least `step` wide, where the growth rate is well described by such a parabola, or
     where the modes handing over move linearly enough; a narrower window with sharper
     curvature can be missed (pass a smaller step to look closer). Checked against a 1 km/h
-    scan on 100 random coaches (tests/test_derivatives.py). With `kinds`,
+    scan on 100 random coaches (tests/linear/test_derivatives.py). With `kinds`,
     the first crossing of a car-body mode (primary hunting) and of a running-gear mode
     (secondary) are found too.
     """

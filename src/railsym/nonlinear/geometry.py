@@ -55,7 +55,7 @@ two-point contact and turns the jump into a continuous transition (J. Piotrowski
 H. Chollet, Vehicle System Dynamics 43 (2005) 455-483, sec. 3; smoothed contact
 functions for continuation: C. Kaas-Petersen & H. True, Proc. 9th IAVSD Symposium,
 Linkoeping 1985, Swets & Zeitlinger 1986, 208-221). The result must not depend on w:
-tests/test_bifurcation.py checks two widths against each other.
+tests/hunting/test_bifurcation.py checks two widths against each other.
 
 Without profiles, `knife_edge` builds the same channels in closed form for the linear
 model's cone on a knife-edge rail, from each contact's conicity, rolling radius and
