@@ -78,13 +78,13 @@ TEST_ROOMS = (set(LAYERS) - {"root"}) | {"generator", "house", "docs"}
 #: commands as the documents show them. Every other room asserts through the library.
 COMMAND_ROOMS = {"cli", "docs"}
 #: What runs a command in this process: railsym.cli's main and conftest's wrappers of it.
-COMMAND_RUNNERS = {("railsym.cli", "main"), ("conftest", "run"), ("conftest", "interruptible")}
+COMMAND_RUNNERS = {(cli.__name__, "main"), ("conftest", "run"), ("conftest", "interruptible")}
 
 
 def _runs_commands(source):
     """Whether a test file runs railsym's commands: it imports main from railsym.cli or
-    conftest's run or interruptible, or starts the module in a process (names
-    railsym.cli in a string that is not a docstring)."""
+    conftest's run or interruptible, or starts the module in a process (a string that is
+    the module's name, or holds `-m` and its name, outside a docstring)."""
     tree = ast.parse(source)
     docstrings = {
         id(node.value)
@@ -93,11 +93,12 @@ def _runs_commands(source):
     }
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom) and node.module:
-            module = "railsym.cli" if node.module.startswith("railsym.cli") else node.module
+            module = cli.__name__ if node.module.startswith(cli.__name__) else node.module
             if any((module, alias.name) in COMMAND_RUNNERS for alias in node.names):
                 return True
         if isinstance(node, ast.Constant) and isinstance(node.value, str):
-            if id(node) not in docstrings and cli.__name__ in node.value.split():
+            command = node.value == cli.__name__ or f"-m {cli.__name__}" in node.value
+            if command and id(node) not in docstrings:
                 return True
     return False
 
@@ -130,8 +131,13 @@ def test_every_test_file_lives_in_its_room_and_only_cli_and_docs_run_commands():
         ("linear/deeper/test_x.py", "", True),
         ("linear/test_x.py", "from conftest import load, run\n", True),
         ("linear/test_x.py", "def f():\n    from railsym.cli import main\n", True),
-        ("linear/test_x.py", "import sys\nARGV = [sys.executable, '-m', 'railsym.cli']\n", True),
-        ("linear/test_x.py", "CMD = f'{exe} -m railsym.cli params | head'\n", True),
+        # the module's name built here, so that this file names it in no string
+        (
+            "linear/test_x.py",
+            f"import sys\nARGV = [sys.executable, '-m', '{cli.__name__}']\n",
+            True,
+        ),
+        ("linear/test_x.py", f"CMD = f'{{exe}} -m {cli.__name__} params | head'\n", True),
         ("linear/test_x.py", '"""Checks railsym.cli words."""\nfrom conftest import load\n', False),
         ("linear/test_x.py", "from railsym.cli.options import MAX_CONFLICT_SIZE\n", False),
         ("cli/test_x.py", "from conftest import run\n", False),
