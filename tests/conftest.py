@@ -5,7 +5,9 @@ C backend is optional: without a compiler (CC pointing nowhere), its tests skip 
 reason and the NumPy path is tested.
 """
 
+import json
 import os
+import re
 import sys
 import tempfile
 from functools import cache
@@ -18,13 +20,21 @@ os.environ["RAILSYM_CACHE"] = tempfile.mkdtemp(prefix="railsym-test-cache-")
 
 # One BLAS thread, as the command line runs: importing railsym.cli sets it before NumPy
 # loads (the matrices are small; on two cores a second thread only contends, e.g.
-# tests/test_calibration.py took 28 s with two and 16 s with one)
+# tests/studies/test_calibration.py took 28 s with two and 16 s with one)
 import railsym.cli  # noqa: E402, F401, I001
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 import railsym  # noqa: E402
+from railsym.contact import contact_table, track_setup  # noqa: E402
+from railsym.curving.curve import SteadyCurve  # noqa: E402
+from railsym.hunting.continuation import Settings, follow  # noqa: E402
+from railsym.hunting.hopf import hopf_point  # noqa: E402
+from railsym.linear.stability import critical_speed  # noqa: E402
+from railsym.nonlinear.system import Contact, NonlinearVehicle, Profiles  # noqa: E402
+from railsym.studies.tradeoff import tradeoff  # noqa: E402
+from railsym.units import KMH  # noqa: E402
 from railsym.vehicle.compiled import compiler  # noqa: E402
 
 MODELS = railsym.available_models()
@@ -157,3 +167,249 @@ def legends_over_axes(fig):
         for ax in fig.axes
         if legend.get_window_extent().overlaps(ax.get_window_extent())
     ]
+
+
+# -- the nonlinear vehicles and branches several rooms' tests share (built once a session)
+
+_CACHE = {}
+
+
+def wheelset(profiles):
+    """The restrained wheelset on its cone, or on S1002/60E1 at 1435 mm, 1:40."""
+    if profiles not in _CACHE:
+        table = None
+        if profiles:
+            setup = track_setup("standard", inclination="1:40", rolling_radius_mm=457.5)
+            table = contact_table("S1002", "60E1", setup)
+        _CACHE[profiles] = NonlinearVehicle(vehicle("wheelset_restrained"), table=table)
+    return _CACHE[profiles]
+
+
+def linear_critical_speed(nonlinear):
+    return critical_speed(nonlinear.linear, speed_range=(5 * KMH, 700 * KMH)).critical_speed
+
+
+def branch(profiles, *, amplitude, points):
+    key = ("branch", profiles, amplitude, points)
+    if key not in _CACHE:
+        nonlinear = wheelset(profiles)
+        hopf = hopf_point(nonlinear, linear_critical_speed(nonlinear))
+        settings = Settings(points=points, start_amplitude=amplitude)
+        _CACHE[key] = follow(nonlinear, hopf, settings=settings)
+    return _CACHE[key]
+
+
+def broad_gauge_coach(smoothing_m, *, friction=0.4):
+    """icf37 on S1002/60E1 at 1676 mm (flange back 1600 mm, 1:40), Shen-Hedrick-Elkins:
+    the contact jumps from the tread to the flange root at a shift of 0.70-0.75 mm."""
+    key = ("coach", smoothing_m, friction)
+    if key not in _CACHE:
+        setup = track_setup(
+            "indian-broad", flange_back_mm=1600, inclination="1:40", rolling_radius_mm=457.5
+        )
+        _CACHE[key] = NonlinearVehicle(
+            vehicle("icf37", PAPER_FIT),  # its Hopf point below 600 km/h, as the README's
+            table=contact_table("S1002", "60E1", setup),
+            creep="shen-hedrick-elkins",
+            friction=friction,
+            contact_smoothing=smoothing_m,
+        )
+    return _CACHE[key]
+
+
+def smoothed_branch():
+    """The restrained wheelset's whole branch on the commands' table (S1002/60E1 at
+    1435 mm, the default set's 460 mm rolling radius) smoothed as they smooth it."""
+    if "smoothed" not in _CACHE:
+        from railsym.cli.bifurcation import CONTACT_SMOOTHING_MM
+        from railsym.nonlinear.system import Profiles
+
+        restrained = vehicle("wheelset_restrained")
+        table = Profiles("S1002", "60E1", "standard").table(restrained)
+        smoothed = NonlinearVehicle(
+            restrained, table=table, contact_smoothing=CONTACT_SMOOTHING_MM * 1e-3
+        )
+        hopf = hopf_point(smoothed, linear_critical_speed(smoothed))
+        settings = Settings(points=110, start_amplitude=2e-5)
+        _CACHE["smoothed"] = follow(smoothed, hopf, settings=settings)
+    return _CACHE["smoothed"]
+
+
+def companion(M, C, K):
+    """[[0, I], [-M^-1 K, -M^-1 C]] by plain LU solves: an independent route to railsym's
+    Cholesky-based state matrix."""
+    n = M.shape[0]
+    return np.block(
+        [[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, C)]]
+    )
+
+
+def condensed_gravitational(model, p):
+    """The wheelset's lateral-yaw gravitational stiffness with its vertical and roll
+    condensed out, and the roll per lateral shift."""
+    terms = model.matrices_by_source(p)
+    K = terms[("K", 0, "elastic")] + terms[("K", 0, "gravitational")]
+    names = model.coordinates
+    a = [names.index("wheelset.y"), names.index("wheelset.yaw")]
+    b = [names.index("wheelset.z"), names.index("wheelset.roll")]
+    roll_per_y = -np.linalg.solve(K[np.ix_(b, b)], K[np.ix_(b, a)])
+    condensed = K[np.ix_(a, a)] + K[np.ix_(a, b)] @ roll_per_y
+    return condensed, roll_per_y
+
+
+def en15302_reference(case):
+    """(y mm, delta_r mm, conicity) of EN 15302 Annex E's case E1 or E4 (tests/data/en15302)."""
+    delta_r = np.loadtxt(DATA / "en15302" / f"en15302_{case}_delta_r.dat")
+    half = (delta_r.size - 1) // 2
+    y = np.round(0.1 * np.arange(-half, half + 1), 10)
+    return y, delta_r, np.loadtxt(DATA / "en15302" / f"en15302_{case}_conicity.dat")
+
+
+def commands():
+    """{name: subparser} of every command, as the parser declares them."""
+    import argparse
+
+    from railsym.cli import build_parser
+
+    parser = build_parser()
+    return next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)).choices
+
+
+# -- shared by curving/test_dynamic_curving.py and its command line's tests in cli/
+
+
+def axle_poses(nonlinear, q):
+    """(lateral [m], yaw [rad]) of each axle (its left contact's pose)."""
+    pose, _, _ = nonlinear.parts.pose(q)
+    return pose[::2, 1], pose[::2, 4]
+
+
+TOML = """cant_base_mm = 1750
+[[segment]]
+kind = "straight"
+length_m = 20
+[[segment]]
+kind = "transition"
+length_m = 30
+[[segment]]
+kind = "curve"
+length_m = 150
+radius_m = 800
+direction = "right"
+cant_mm = 80
+"""
+
+
+# -- shared by present/test_viewer.py and its command line's tests in cli/
+
+
+def embedded_data(html):
+    match = re.search(
+        r'<script type="application/json" id="railsym-data">(.*?)</script>', html, re.S
+    )
+    return json.loads(match.group(1))
+
+
+# -- shared by ride_quality/test_ride.py and its command line's tests in cli/
+
+
+@pytest.fixture(scope="session")
+def ride_coach():
+    return vehicle("icf37")
+
+
+# -- shared by studies/test_curving_sensitivity.py and its command line's tests in cli/
+
+
+SENSITIVITY_CURVE = SteadyCurve(600.0, 75.0, 80 * KMH)
+
+
+#: railsym curving's contact on S1002/60E1 (its default law, friction and smoothing).
+SENSITIVITY_CONTACT = Contact(
+    profiles=Profiles("S1002", "60E1", "standard"),
+    creep="shen-hedrick-elkins",
+    friction=0.4,
+    surface=None,
+    smoothing=0.5e-3,
+)
+
+
+# -- shared by studies/test_nonlinear_study.py and its command line's tests in cli/
+
+
+def fold_study_rows(path):
+    import csv
+
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+# -- shared by studies/test_tradeoff.py and its command line's tests in cli/
+
+
+TRADEOFF_CURVE = SteadyCurve(1000.0, 0.0, 20.0)
+
+
+TRADEOFF_SPEEDS = (5 * KMH, 600 * KMH)
+
+
+TRADEOFF_STIFFNESS = "restraint_lateral_stiffness"
+
+
+@pytest.fixture(scope="session")
+def tradeoff_wheelset():
+    return railsym.load("wheelset_restrained")
+
+
+TRADEOFF_PROFILES = Contact(
+    profiles=Profiles("S1002", "60E1", "standard"),
+    creep="linear",
+    friction=None,
+    surface=None,
+    smoothing=0.0,
+)
+
+
+#: The fold's contact as `railsym study --nonlinear` takes it on the restrained wheelset
+#: (S1002/60E1 at 1435 mm, linear creep, the table smoothed over 0.1 mm).
+STUDY_FOLD_CONTACT = Contact(
+    profiles=Profiles("S1002", "60E1", "standard"),
+    creep="linear",
+    friction=None,
+    surface=None,
+    smoothing=1e-4,
+)
+
+
+TRADEOFF_YAW = {"restraint_yaw_stiffness": (0.5, 2.0)}
+
+
+#: 5 to 700 km/h: the two stiffest yaw restraints have no Hopf point in it.
+TRADEOFF_FOLD_SPEEDS = (5 * KMH, 700 * KMH)
+
+
+@pytest.fixture(scope="session")
+def tradeoff_folded(tradeoff_wheelset):
+    """Five yaw restraints, the nonlinear critical speed against the curving's attack."""
+    return tradeoff(
+        tradeoff_wheelset,
+        vary=TRADEOFF_YAW,
+        points=5,
+        curves=[TRADEOFF_CURVE],
+        contact=TRADEOFF_PROFILES,
+        objective="attack",
+        speed_range=TRADEOFF_FOLD_SPEEDS,
+        nonlinear=STUDY_FOLD_CONTACT,
+    )
+
+
+TRADEOFF_COACH_PROFILES = [
+    "--wheel",
+    "S1002",
+    "--rail",
+    "60E1",
+    "--gauge",
+    "indian-broad",
+    "--flange-back",
+    "1600",
+]

@@ -1,0 +1,529 @@
+"""The contact from profiles on the command line: railsym contact and conicity, every
+analysis command with --wheel/--rail, and bad profiles and set-ups refused in one line
+with exit status 2 and nothing written."""
+
+import json
+import re
+import shlex
+
+import numpy as np
+import pytest
+from conftest import DATA, ROOT, commands, en15302_reference, run
+
+from railsym.contact import (
+    conicity_of_delta_r,
+    contact_table,
+    equivalent_conicity,
+    s1002,
+    track_setup,
+)
+
+PAIR = ["--wheel", "S1002", "--rail", "60E1", "--gauge", "1435", "--inclination", "1:40"]
+
+
+def test_contact_json_gives_arrays_keyed_by_quantity_with_units(capsys, tmp_path):
+    out = tmp_path / "out"
+    code, text, _ = run(capsys, "contact", *PAIR, "--json", "--output", str(out))
+    assert code == 0
+    data = json.loads(text)
+    n = len(data["rail_level_shift_mm"])
+    for key in ("delta_r_mm", "roll_angle_rad", "contact_angle_left_rad",
+                "contact_angle_right_rad", "contact_y_left_mm", "contact_z_right_mm",
+                "wheel_contact_left_mm", "rail_contact_right_mm"):  # fmt: skip
+        assert len(data[key]) == n, key
+    table = contact_table("S1002", "60E1", track_setup(1435, inclination="1:40"))
+    assert np.allclose(data["delta_r_mm"], table["delta_r_mm"], rtol=0, atol=1e-9)
+    assert data["flange_contact_mm"]["left"] == table.flange_contact_mm[1]
+    assert data["jumps"] and {"side", "rail_level_shift_mm"} <= set(data["jumps"][0])
+    names = sorted(p.name for p in out.iterdir())
+    assert names == ["contact.csv", "contact_angles.png", "delta_r.png", "profiles.png"]
+    header = (out / "contact.csv").read_text().splitlines()[0].split(",")
+    assert header[:2] == ["rail_level_shift_mm", "wheel_contact_left_mm"]
+    assert len(header) == len(data) - 6
+
+
+def test_conicity_json_and_text(capsys, tmp_path):
+    code, text, _ = run(capsys, "conicity", *PAIR, "--amplitudes", "1", "3", "6", "--json",
+                        "--output", str(tmp_path))  # fmt: skip
+    assert code == 0
+    data = json.loads(text)
+    curve = equivalent_conicity(
+        contact_table("S1002", "60E1", track_setup(1435, inclination="1:40")), [1.0, 3.0, 6.0]
+    )
+    assert data["amplitude_mm"] == [1.0, 3.0, 6.0]
+    assert data["equivalent_conicity"] == pytest.approx(curve.klingel, abs=1e-12)
+    assert data["equivalent_conicity_regression"] == pytest.approx(curve.regression, abs=1e-12)
+    assert "Annex B" in data["method"] and "Annex C" in data["regression_method"]
+    code, text, _ = run(capsys, "conicity", *PAIR, "--output", str(tmp_path))
+    assert code == 0 and f"{curve.klingel[1]:.4f}" in text
+
+
+def readme_e1_command():
+    """The README's line that runs EN 15302 Annex E case E1, as argv after `railsym`."""
+    text = (ROOT / "README.md").read_text()
+    (line,) = [line for line in text.splitlines() if "conicity --wheel EN15302-A" in line]
+    return shlex.split(line)[1:]
+
+
+def test_en15302_case_e1_as_the_readme_runs_it(capsys, tmp_path):
+    """The README's command for Annex E case E1 (wheels A, rail A, 1:20), as written there,
+    and the same set-up at every reference amplitude: the equivalent conicity within the
+    tolerance of EN 15302 (+-min(0.05, 0.5 tan gamma_e)) of the reference."""
+    reference = np.loadtxt(DATA / "en15302" / "en15302_E1_conicity.dat")
+    argv = readme_e1_command()
+    assert argv[argv.index("--inclination") + 1] == "1:20"
+    everywhere = argv[: argv.index("--amplitudes") + 1] + [f"{a:g}" for a in reference[:, 0]]
+    for command in (argv, everywhere):
+        code, text, _ = run(capsys, *command, "--json", "--output", str(tmp_path))
+        assert code == 0
+        data = json.loads(text)
+        rows = [int(np.argmin(np.abs(reference[:, 0] - a))) for a in data["amplitude_mm"]]
+        assert np.allclose(reference[rows, 0], data["amplitude_mm"])
+        ours, expected = np.array(data["equivalent_conicity"]), reference[rows, 1]
+        assert np.all(np.abs(ours - expected) <= np.minimum(0.05, 0.5 * expected))
+
+
+def test_a_two_column_wheel_file_works_as_it_is(capsys, tmp_path):
+    """S1002's points in two columns (y, z in mm, EN 15302 orientation), no header: the
+    same conicity as the built-in profile (the points written in full: the tread's contact
+    is nearly conformal, and points rounded to 1e-6 mm move its conicity by 2e-4)."""
+    wheel = s1002()
+    path = tmp_path / "s1002.txt"
+    path.write_text(
+        "\n".join(f"{y!r} {z!r}" for y, z in zip(wheel.y.tolist(), wheel.z.tolist(), strict=True))
+    )
+    args = ["conicity", "--rail", "60E1", "--gauge", "1435", "--amplitudes", "3", "--json"]
+    _, builtin, _ = run(capsys, *args, "--wheel", "S1002", "--output", str(tmp_path / "a"))
+    code, from_file, _ = run(capsys, *args, "--wheel", str(path), "--output", str(tmp_path / "b"))
+    assert code == 0
+    assert json.loads(from_file)["equivalent_conicity"] == pytest.approx(
+        json.loads(builtin)["equivalent_conicity"], rel=1e-9
+    )
+
+
+def test_an_analysis_with_profiles_says_where_the_contact_came_from(capsys):
+    argv = ["modes", "--model", "wheelset_knife_edge", "--speed", "36", *PAIR]
+    code, text, _ = run(capsys, *argv, "--json")
+    assert code == 0
+    contact = json.loads(text)["contact"]
+    assert contact["values"]["profile_contact_angle"] == 1.0
+    assert contact["amplitude_mm"] == 3.0 and "Annex B" in contact["method"]
+    assert (
+        "S1002 on rail 60E1, gauge 1435 mm, flange-back 1360 mm, rails 1:40" in (contact["origin"])
+    )
+    curve = equivalent_conicity(
+        contact_table("S1002", "60E1", track_setup(1435, inclination="1:40")), [3.0]
+    )
+    assert contact["values"]["conicity"] == pytest.approx(curve.klingel[0], abs=1e-12)
+    code, text, _ = run(capsys, *argv, "--conicity-method", "regression", "--amplitude", "2mm")
+    assert code == 0
+    assert text.splitlines()[0].startswith("contact from profiles, wheel S1002")
+    assert "Annex C (regression) at 2 mm amplitude" in text.splitlines()[0]
+    code, text, _ = run(capsys, "params", "--model", "wheelset_knife_edge", *PAIR, "--json")
+    rows = {r["name"]: r for r in json.loads(text)["parameters"]}
+    assert rows["contact_angle_slope"]["basis"] == "derived"
+    assert "S1002 on rail 60E1" in rows["contact_angle_slope"]["source"]
+
+
+def test_amplitude_sweep(capsys, tmp_path):
+    code, text, _ = run(capsys, "sweep", "--model", "icf37", "--amplitudes", "2", "4", *PAIR,
+                        "--speed-range", "5", "600", "--json",
+                        "--output", str(tmp_path))  # fmt: skip
+    assert code == 0
+    rows = json.loads(text)["rows"]
+    assert [r["value"] for r in rows] == [2.0, 4.0]
+    curve = equivalent_conicity(
+        contact_table("S1002", "60E1", track_setup(1435, inclination="1:40")), [2.0, 4.0]
+    )
+    assert [r["equivalent_conicity"] for r in rows] == pytest.approx(curve.klingel, abs=1e-12)
+    assert all(r["linear_critical_speed_km_h"] for r in rows)
+    assert (tmp_path / "sweep.csv").read_text().startswith("amplitude_mm,equivalent_conicity")
+
+
+def profile_file(tmp_path, edit):
+    """S1002's points as a CSV file, changed by `edit` (the mistake under test)."""
+    wheel = s1002(step_mm=0.5)
+    y, z = edit(np.array(wheel.y), np.array(wheel.z))
+    path = tmp_path / "wheel.csv"
+    lines = ["# kind: wheel"] + [
+        f"{a!r}, {b!r}" for a, b in zip(y.tolist(), z.tolist(), strict=True)
+    ]
+    path.write_text("\n".join(lines) + "\n")
+    return str(path)
+
+
+def _loop(y, z):
+    """After point 101, back over the segment 100-101 and on: a loop."""
+    k, step = 100, y[101] - y[100]
+    loop_y = [y[k] + 0.8 * step, y[k] + 0.2 * step]
+    loop_z = [z[k] + 1.0, z[k] - 1.0]
+    return np.r_[y[: k + 2], loop_y, y[k + 2 :]], np.r_[z[: k + 2], loop_z, z[k + 2 :]]
+
+
+def _shuffled(y, z):
+    """Three pairs of neighbours swapped on the straight field-side part (y > 33 mm), so
+    the points go back and forth without crossing the profile."""
+    order = np.arange(y.size)
+    for k in np.flatnonzero(y > 33.0)[[2, 10, 20]]:
+        order[k], order[k + 1] = order[k + 1], order[k]
+    return y[order], z[order]
+
+
+def _nan(y, z):
+    z = z.copy()
+    z[40] = np.nan
+    return y, z
+
+
+BAD_PROFILES = [
+    (lambda y, z: (y / 1000, z / 1000), "look like metres"),
+    (_shuffled, "unsorted"),
+    (lambda y, z: (np.insert(y, 30, y[30]), np.insert(z, 30, z[30])), "repeats point"),
+    (_loop, "crosses itself"),
+    (_nan, "not a finite number"),
+]
+
+
+WRITES = ("contact", "conicity", "sweep", "locus", "report")
+
+
+def refused(capsys, tmp_path, monkeypatch, argv):
+    """stderr of a command that must be refused with exit 2, in one line, writing nothing
+    (run in an empty folder, with --output out where the command writes)."""
+    monkeypatch.chdir(tmp_path)
+    before = set(tmp_path.iterdir())
+    argv = [*argv, "--output", "out"] if argv[0] in WRITES else argv
+    code, out, err = run(capsys, *argv)
+    assert code == 2, err
+    assert len(err.strip().splitlines()) == 1, err
+    assert "every input checked" not in out  # a dry run refused says nothing else
+    assert set(tmp_path.iterdir()) == before
+    return err
+
+
+@pytest.mark.parametrize("command", ["critical-speed", "contact", "conicity"])
+@pytest.mark.parametrize("edit, message", BAD_PROFILES)
+def test_bad_profiles_one_line_exit_2_nothing_written(
+    capsys, tmp_path, monkeypatch, command, edit, message
+):
+    wheel = profile_file(tmp_path, edit)
+    argv = [command, "--wheel", wheel, "--rail", "60E1", "--gauge", "1435"]
+    assert message in refused(capsys, tmp_path, monkeypatch, argv)
+
+
+@pytest.mark.parametrize(
+    "command, extra, message",
+    [
+        ("critical-speed", ["--gauge", "1600", "--flange-back", "1360"], "does not touch"),
+        ("contact", ["--gauge", "1600", "--flange-back", "1360"], "does not touch"),
+        ("critical-speed", ["--gauge", "1435", "--amplitude", "9"], "beyond flange contact"),
+        ("sweep", ["--gauge", "1435", "--amplitudes", "3", "9"], "beyond flange contact"),
+        ("conicity", ["--gauge", "1435", "--amplitudes", "3", "9"], "beyond flange contact"),
+        ("contact", ["--gauge", "1435", "--shifts", "-9", "0"], "beyond flange contact"),
+        ("critical-speed", ["--gauge", "1435", "--set", "conicity=0.2"], "from the profiles"),
+        ("critical-speed", [], "--gauge is needed"),
+        ("critical-speed", ["--gauge", "1435", "--flange-back", "1430"], "--flange-back 1430 mm"),
+        ("critical-speed", ["--gauge", "wide"], "--gauge"),
+        ("critical-speed", ["--gauge", "1435", "--inclination", "1:5"], "at most 1:10"),
+        ("critical-speed", ["--gauge", "1435", "--amplitude", "-1"], "[0, 20]"),
+        # a micrometre at least: 1e-300 mm underflowed the regression's A^3 (a warning line)
+        ("critical-speed", ["--gauge", "1435", "--amplitude", "1e-300"], "below 0.001 mm"),
+        ("conicity", ["--gauge", "1435", "--amplitudes", "1e-300"], "below 0.001 mm"),
+    ],
+)
+def test_bad_set_ups_one_line_exit_2_nothing_written(
+    capsys, tmp_path, monkeypatch, command, extra, message
+):
+    argv = [command, "--wheel", "S1002", "--rail", "60E1", *extra]
+    assert message in refused(capsys, tmp_path, monkeypatch, argv)
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["critical-speed", "--gauge", "1435"], "no effect without --wheel and --rail"),
+        (["critical-speed", "--amplitude", "2"], "no effect without --wheel and --rail"),
+        (["critical-speed", "--wheel", "S1002", "--gauge", "1435"], "both --wheel and --rail"),
+        (["critical-speed", "--wheel", "S2002", "--rail", "60E1"], "built-in profile"),
+        (["contact", "--rail", "60E1", "--gauge", "1435"], "give --wheel and --rail"),
+        (["sweep", "--amplitudes", "3"], "needs the profiles"),
+    ],
+)
+def test_profile_options_out_of_place_are_refused(capsys, tmp_path, monkeypatch, argv, message):
+    assert message in refused(capsys, tmp_path, monkeypatch, argv)
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["modes", "--speed", "80", "--set", "conicity=0.2"],
+        ["sweep", "--parameter", "conicity", "--values", "0.1", "0.2", "--output", "OUT"],
+        [
+            "sweep",
+            "--parameter",
+            "contact_angle_tangent",
+            "--values",
+            "0.02",
+            "0.04",
+            "--output",
+            "OUT",
+        ],
+    ],
+)
+def test_a_value_the_profiles_give_is_neither_set_nor_swept(tmp_path, capsys, argv):
+    """With profiles the conicity and the contact's other values come from the table: a
+    typed one is refused the same way by --set and by sweep --parameter."""
+    from conftest import run
+
+    argv = [str(tmp_path / "o") if a == "OUT" else a for a in argv]
+    code, _, err = run(capsys, *argv, "--model", "icf37", "--wheel", "S1002", "--rail", "60E1",
+                       "--gauge", "1435")  # fmt: skip
+    assert code == 2 and "comes from the profiles (--wheel, --rail)" in err
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_profile_file_of_the_other_kind_is_refused(capsys, tmp_path, monkeypatch):
+    """--wheel with a file that says '# kind: rail' (or an unknown kind), --rail with a
+    SIMPACK wheel file or a built-in wheel: one line naming the file and its kind."""
+    rail = profile_file(tmp_path, lambda y, z: (y, z)).replace("wheel.csv", "rail.csv")
+    text = (tmp_path / "wheel.csv").read_text().replace("# kind: wheel", "# kind: rail")
+    (tmp_path / "rail.csv").write_text(text)
+    (tmp_path / "odd.csv").write_text(text.replace("# kind: rail", "# kind: wagon"))
+    simpack = str(DATA / "MBench_S1002_v3.prw")
+    for argv, message in [
+        (["--wheel", rail, "--rail", "60E1"], "says '# kind: rail', but it is used as a wheel"),
+        (["--wheel", str(tmp_path / "odd.csv"), "--rail", "60E1"], "'# kind: wagon' is not a"),
+        (["--wheel", "S1002", "--rail", simpack], "is a wheel profile, not a rail"),
+        (["--wheel", "S1002", "--rail", "EN15302-A"], "'EN15302-A' is a wheel profile, not a"),
+    ]:  # fmt: skip
+        argv = ["conicity", *argv, "--gauge", "1435"]
+        assert message in refused(capsys, tmp_path, monkeypatch, argv)
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["critical-speed", "--gauge", "1435", "--flange-back", "1430"],
+         "--flange-back 1430 mm is not a flange-back distance for gauge 1435 mm"),
+        (["contact", "--gauge", "1200"], "--flange-back is needed: no nominal flange-back"),
+        (["simulate", "--gauge", "1435", "--flange-back", "1430", "--dry-run"],
+         "--flange-back 1430 mm is not a flange-back distance"),
+        (["conicity", "--gauge", "1435", "--inclination", "1:0"], "--inclination 1:0 is not a"),
+        (["conicity", "--gauge", "1435", "--amplitudes", "3", "9"],
+         "--amplitudes 9 mm is beyond flange contact"),
+        (["sweep", "--gauge", "1435", "--amplitudes", "3", "9"],
+         "--amplitudes 9 mm is beyond flange contact"),
+        (["critical-speed", "--gauge", "1435", "--amplitude", "9"],
+         "--amplitude 9 mm is beyond flange contact"),
+        (["sweep", "--nonlinear", "--parameter", "flange_back", "--values", "1430", "--gauge",
+          "1435", "--dry-run"], "--values 1430 mm is not a flange-back distance"),
+    ],
+)  # fmt: skip
+def test_a_value_out_of_its_domain_is_named_by_the_option_typed(
+    capsys, tmp_path, monkeypatch, argv, message
+):
+    """The library's argument names (flange_back_mm = 1430, inclination '1:0') never reach
+    the command line: the message names the option the user typed, with its value."""
+    if "--wheel" not in argv:
+        argv = [argv[0], "--wheel", "S1002", "--rail", "60E1", *argv[1:]]
+    err = refused(capsys, tmp_path, monkeypatch, argv)
+    assert message in err
+    assert not re.search(r"\b[a-z]+_[a-z_]+ =|\binclination '", err), err
+
+
+def test_a_cone_of_no_slope_is_named_by_its_profile(capsys, tmp_path, monkeypatch):
+    for name in ("cone-1:0", "cone-0.6"):
+        argv = ["conicity", "--wheel", name, "--rail", "60E1", "--gauge", "1435"]
+        err = refused(capsys, tmp_path, monkeypatch, argv)
+        assert f"profile '{name}': " in err and "slope" in err and "inclination" not in err
+
+
+def test_contact_json_names_each_shift_by_what_it_is(capsys, tmp_path):
+    """The rows' shift is the wheelset's at rail level (the midpoint of its tape-circle
+    points) in both models; the axle centre's shift is its own column, the same for the
+    level wheelset and apart from it with --roll. No key means one thing here and
+    another there."""
+    for roll in (False, True):
+        out = tmp_path / f"roll-{roll}"
+        argv = ["contact", *PAIR, "--json", "--output", str(out)] + (["--roll"] if roll else [])
+        code, text, _ = run(capsys, *argv)
+        assert code == 0
+        data = json.loads(text)
+        assert "shift_mm" not in data and list(data)[0] == "rail_level_shift_mm"
+        table = contact_table("S1002", "60E1", track_setup(1435, inclination="1:40"), roll=roll)
+        assert data["rail_level_shift_mm"] == pytest.approx(table.shift_mm.tolist(), abs=0)
+        difference = np.subtract(data["axle_shift_mm"], data["rail_level_shift_mm"])
+        assert np.abs(difference).max() > 0.01 if roll else np.abs(difference).max() == 0
+        assert {"side", "rail_level_shift_mm"} <= set(data["jumps"][0])
+        assert "shift_mm" not in data["jumps"][0]
+        header = (out / "contact.csv").read_text().splitlines()[0].split(",")
+        assert header[0] == "rail_level_shift_mm" and "axle_shift_mm" in header
+
+
+# ------------------------------------------------------- one wheel unlike the other
+
+E1 = ["--wheel", "EN15302-A", "--rail", "EN15302-rail-A", "--gauge", "1435", "--flange-back",
+      "1360", "--inclination", "1:20"]  # fmt: skip
+
+
+def e1_turned_into_one_smaller_wheel(radius_difference_mm):
+    """EN 15302 case E1's reference delta_r, with one wheel's rolling radius smaller by
+    `radius_difference_mm` (positive: the right one): for the level wheelset each wheel's
+    contact point does not depend on its radius, so its rolling radius, and delta_r =
+    r_left - r_right, moves by that much exactly. Returns (shift grid, delta_r); the
+    conicity by Annex B of it is the reference for that set-up (as Annex E5-E8's, whose
+    results are not in the data, with one wheel of 918 mm)."""
+    y, delta_r, _ = en15302_reference("E1")
+    return y, delta_r + radius_difference_mm
+
+
+@pytest.mark.parametrize(
+    "radii, difference",
+    [(["--rolling-radius-right", "459"], 1.0),
+     (["--rolling-radius", "459", "--rolling-radius-right", "460"], -1.0)],
+)  # fmt: skip
+def test_one_wheel_of_918_mm_moves_the_oscillation_off_centre(capsys, tmp_path, radii, difference):
+    """E1 with one wheel 1 mm smaller in radius: the equivalent conicity about the
+    oscillation's own centre within the EN 15302 tolerance of the reference delta_r's, at
+    every reference amplitude whose oscillation that delta_r still holds (1 to 5.4 mm:
+    its centre lies 2.6 mm off), and the centre and the equilibrium shift where that
+    delta_r puts them (within 0.1 mm: the reference and our delta_r differ by up to 0.15
+    mm on this conformal tread); on the side of the smaller wheel."""
+    y, delta_r = e1_turned_into_one_smaller_wheel(difference)
+    reachable = conicity_of_delta_r(y, delta_r)  # every 0.1 mm its delta_r holds
+    reference_amplitudes = np.loadtxt(DATA / "en15302" / "en15302_E1_conicity.dat")[:, 0]
+    amplitudes = reference_amplitudes[reference_amplitudes <= reachable.amplitude_mm[-1] + 1e-9]
+    assert amplitudes.min() == 1.0 and amplitudes.max() == pytest.approx(5.4)
+    expected = conicity_of_delta_r(y, delta_r, amplitudes)
+    argv = ["conicity", *E1, *radii, "--amplitudes", *[f"{a:g}" for a in amplitudes]]
+    code, text, _ = run(capsys, *argv, "--json", "--output", str(tmp_path))
+    assert code == 0
+    data = json.loads(text)
+    ours = np.array(data["equivalent_conicity"])
+    tolerance = np.minimum(0.05, 0.5 * expected.klingel)
+    assert np.all(np.abs(ours - expected.klingel) <= tolerance)
+    assert np.abs(np.array(data["centre_mm"]) - expected.centre_mm).max() < 0.1
+    assert data["equilibrium_shift_mm"] == pytest.approx(expected.equilibrium_mm, abs=0.1)
+    assert -np.sign(difference) * data["equilibrium_shift_mm"] > 2.5  # towards the smaller
+    assert "rolling radii" in data["setup"]
+    code, text, _ = run(capsys, *argv[: -len(amplitudes)], "3", "--output", str(tmp_path))
+    assert code == 0
+    lines = text.splitlines()
+    assert lines[1].startswith(f"equilibrium shift {data['equilibrium_shift_mm']:.3f} mm")
+    assert lines[2].split()[-2:] == ["centre", "[mm]"]
+    assert float(lines[3].split()[-1]) == pytest.approx(data["centre_mm"][20], abs=5e-4)
+
+
+def test_a_symmetric_pair_runs_about_the_centre_and_prints_as_before(capsys, tmp_path):
+    code, text, _ = run(capsys, "conicity", *E1, "--amplitudes", "3", "--json",
+                        "--output", str(tmp_path))  # fmt: skip
+    data = json.loads(text)
+    assert data["equilibrium_shift_mm"] == 0.0 and abs(data["centre_mm"][0]) < 1e-9
+    same = ["--wheel-right", "EN15302-A", "--rolling-radius", "460",
+            "--rolling-radius-right", "460"]  # fmt: skip
+    _, alike, _ = run(capsys, "conicity", *E1, *same, "--amplitudes", "3",
+                      "--output", str(tmp_path))  # fmt: skip
+    _, plain, _ = run(capsys, "conicity", *E1, "--amplitudes", "3", "--output", str(tmp_path))
+    assert alike == plain and "centre" not in plain and "equilibrium" not in plain
+
+
+def test_each_wheel_reads_its_own_profile_on_its_rail(capsys, tmp_path):
+    """--wheel A --wheel-right I (EN 15302 E9's kind of pair): the level wheelset lowers
+    each wheel onto its rail alone, so the left columns are case E1's table's and the
+    right ones case E4's (each checked against the standard in test_contact_en15302.py),
+    and delta_r = r_left - r_right of the two."""
+    code, text, _ = run(capsys, "contact", *E1, "--wheel-right", "EN15302-I", "--json",
+                        "--output", str(tmp_path))  # fmt: skip
+    assert code == 0
+    data = json.loads(text)
+    assert "EN15302-A (left) / EN15302-I (right)" in data["setup"]
+    track = track_setup(1435, flange_back_mm=1360, inclination="1:20")
+    left = contact_table("EN15302-A", "EN15302-rail-A", track)
+    right = contact_table("EN15302-I", "EN15302-rail-A", track)
+    y = np.array(data["rail_level_shift_mm"])
+    pairs = (("rolling_radius_left_mm", left), ("rolling_radius_right_mm", right),
+             ("contact_angle_left_rad", left), ("contact_y_right_mm", right))  # fmt: skip
+    for key, table in pairs:
+        inside = (y >= table.range_mm[0] - 1e-9) & (y <= table.range_mm[1] + 1e-9)
+        assert inside.sum() > 250  # all but the rows beyond the other wheel's flange
+        rows = np.searchsorted(table.shift_mm, y[inside] - 1e-9)
+        assert np.abs(np.array(data[key])[inside] - table[key][rows]).max() < 1e-9, key
+    radii = np.subtract(data["rolling_radius_left_mm"], data["rolling_radius_right_mm"])
+    assert np.allclose(radii, data["delta_r_mm"])
+    centred = int(np.argmin(np.abs(y)))
+    assert data["delta_r_mm"][centred] != 0.0 and data["equilibrium_shift_mm"] != 0.0
+
+
+def test_one_rolling_radius_for_both_wheels_moves_r0_and_keeps_the_conicity(capsys):
+    """--rolling-radius 457.5 (ICF's 915 mm wheels): both wheels' radii move by 2.5 mm, so
+    delta_r and the conicity stay and r0 falls by 2.5 mm, and the origin says so."""
+    argv = ["modes", "--model", "wheelset_knife_edge", "--speed", "36", *PAIR, "--json"]
+    _, plain, _ = run(capsys, *argv)
+    code, small, _ = run(capsys, *argv, "--rolling-radius", "457.5")
+    assert code == 0
+    plain, small = json.loads(plain)["contact"], json.loads(small)["contact"]
+    assert small["values"]["conicity"] == pytest.approx(plain["values"]["conicity"], abs=1e-9)
+    assert small["values"]["rolling_radius"] == pytest.approx(
+        plain["values"]["rolling_radius"] - 2.5e-3, abs=1e-9
+    )
+    assert small["origin"].endswith("rolling radius 457.5 mm")
+    assert small["equilibrium_shift_mm"] == 0
+
+
+def test_a_linear_analysis_runs_about_the_equilibrium_of_unlike_wheels(capsys):
+    argv = ["critical-speed", "--model", "icf37", *E1, "--rolling-radius-right", "459"]
+    code, text, _ = run(capsys, *argv)
+    assert code == 0
+    first = text.splitlines()[0]
+    assert "rolling radii 460 (left) / 459 (right) mm, about the equilibrium shift -2.68 mm" in (
+        first
+    )
+    assert "linear critical speed" in text
+
+
+def profile_commands():
+    """{name: options} of every command that takes --wheel."""
+    found = {}
+    for name, parser in commands().items():
+        options = {o for a in parser._actions for o in a.option_strings}
+        if "--wheel" in options:
+            found[name] = options
+    return found
+
+
+def test_every_command_with_profiles_takes_each_wheel_apart():
+    found = profile_commands()
+    assert {"contact", "conicity", "critical-speed", "modes", "sweep", "study", "report",
+            "simulate", "bifurcation"} <= set(found)  # fmt: skip
+    for name, options in found.items():
+        assert {"--wheel-right", "--rolling-radius", "--rolling-radius-right"} <= options, name
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["simulate", "--wheel-right", "EN15302-B"], "--wheel-right is not taken by simulate"),
+        (["bifurcation", "--rolling-radius-right", "459"], "not taken by bifurcation"),
+        (["critical-speed", "--nonlinear", "--wheel-right", "S1002"],
+         "not taken by critical-speed --nonlinear"),
+        (["sweep", "--nonlinear", "--parameter", "friction", "--values", "0.3",
+          "--rolling-radius-right", "459"], "not taken by sweep --nonlinear"),
+        (["study", "--nonlinear", "--vary", "friction=0.3:0.4", "--wheel-right", "S1002"],
+         "not taken by study --nonlinear"),
+        (["report", "--nonlinear", "--wheel-right", "S1002"], "not taken by report --nonlinear"),
+        (["simulate", "--rolling-radius", "457.5"], "--set rolling_radius"),
+        (["critical-speed", "--wheel-right", "S1002"], "no effect without --wheel and --rail"),
+        (["conicity", *E1, "--rolling-radius-right", "430"],
+         "--rolling-radius-right 430 mm differs from the left wheel's 460 mm"),
+        (["conicity", *E1, "--rolling-radius", "100"], "rolling radius 100 mm is not a wheel's"),
+    ],
+)  # fmt: skip
+def test_the_nonlinear_vehicle_refuses_one_wheel_unlike_the_other(
+    capsys, tmp_path, monkeypatch, argv, message
+):
+    """The nonlinear vehicle starts from, and finds its Hopf point and cycles about, the
+    centred wheelset at rest: no steady state where the wheels differ. Refused in one
+    line, as the radii out of their domain are."""
+    if "--wheel" not in argv and "no effect" not in message:
+        argv = [*argv, "--wheel", "S1002", "--rail", "60E1", "--gauge", "1435"]
+    assert message in refused(capsys, tmp_path, monkeypatch, [*argv, "--dry-run"])

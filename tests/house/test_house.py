@@ -1,0 +1,318 @@
+"""The house: the runtime's rooms import only the rooms below them, functions stay small
+and take their options by keyword, the public API is importable from `railsym`, and one
+vehicle answers a whole report with one eigen-solve per block and speed."""
+
+import ast
+import re
+
+import pytest
+from conftest import ROOT
+
+import railsym
+from railsym import cli
+
+SRC = ROOT / "src" / "railsym"
+#: The rooms, lowest first: a module may import its own room and the rooms before it.
+LAYERS = {
+    "root": 0,  # contract, errors, units, files (the package's own modules)
+    "vehicle": 1,
+    "linear": 2,
+    "contact": 2,
+    "ride_quality": 3,  # refuses an unstable speed, naming the mode (linear)
+    "nonlinear": 4,  # the vehicle in time
+    "hunting": 5,  # the methods of the nonlinear critical speed
+    "curving": 5,  # steady curving of the nonlinear and linear vehicle, its assessment
+    "studies": 6,
+    "present": 7,
+    "cli": 8,
+}
+ROOT_MODULES = {"contract", "errors", "units", "files"}
+
+
+def _room(module: str) -> str:
+    """'railsym.linear.modal' -> 'linear'; 'railsym.units' -> 'root'."""
+    parts = module.split(".")
+    if len(parts) < 2 or parts[1] in ROOT_MODULES:
+        return "root"
+    return parts[1]
+
+
+def _imports(path):
+    """Absolute names of the railsym modules a file imports (relative imports resolved)."""
+    package = ".".join(("railsym", *path.relative_to(SRC).parent.parts))
+    tree = ast.parse(path.read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                target = ".".join(base + ([node.module] if node.module else []))
+                names = [f"{target}.{a.name}" for a in node.names]
+                yield from (names if node.module is None else [target])
+            elif node.module and node.module.startswith("railsym"):
+                yield node.module
+        elif isinstance(node, ast.Import):
+            yield from (a.name for a in node.names if a.name.startswith("railsym"))
+
+
+def _modules():
+    return sorted(p for p in SRC.rglob("*.py") if p.name != "__init__.py" or p.parent != SRC)
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(SRC)))
+def test_a_room_imports_only_the_rooms_below_it(path):
+    own = _room(".".join(("railsym", *path.relative_to(SRC).with_suffix("").parts)))
+    for name in _imports(path):
+        if name in ("railsym", "railsym.__version__") or name.startswith("railsym_generated"):
+            assert own != "root", f"{path}: the root modules import no package"
+            continue
+        other = _room(name)
+        assert other in LAYERS, f"{path} imports {name}: not a room"
+        assert other == own or LAYERS[other] < LAYERS[own], f"{path} ({own}) imports {name}"
+
+
+TESTS = ROOT / "tests"
+#: The test rooms: one for each of the runtime's (tests/linear/ for src/railsym/linear/),
+#: the generator's, the house's rules and the documents' checks.
+TEST_ROOMS = (set(LAYERS) - {"root"}) | {"generator", "house", "docs"}
+#: The rooms whose tests run the commands: the command line's contract, and the documents'
+#: commands as the documents show them. Every other room asserts through the library.
+COMMAND_ROOMS = {"cli", "docs"}
+#: What runs a command in this process: railsym.cli's main and conftest's wrappers of it.
+COMMAND_RUNNERS = {(cli.__name__, "main"), ("conftest", "run"), ("conftest", "interruptible")}
+
+
+def _runs_commands(source):
+    """Whether a test file runs railsym's commands: it imports main from railsym.cli or
+    conftest's run or interruptible, or starts the module in a process (a string that is
+    the module's name, or holds `-m` and its name, outside a docstring)."""
+    tree = ast.parse(source)
+    docstrings = {
+        id(node.value)
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant)
+    }
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module:
+            module = cli.__name__ if node.module.startswith(cli.__name__) else node.module
+            if any((module, alias.name) in COMMAND_RUNNERS for alias in node.names):
+                return True
+        if isinstance(node, ast.Constant) and isinstance(node.value, str):
+            command = node.value == cli.__name__ or f"-m {cli.__name__}" in node.value
+            if command and id(node) not in docstrings:
+                return True
+    return False
+
+
+def _misplaced_tests(tests):
+    """Test files outside a room folder, and files outside COMMAND_ROOMS that run commands."""
+    found = []
+    for path in sorted(tests.rglob("test_*.py")):
+        where = path.relative_to(tests)
+        if len(where.parts) != 2 or where.parts[0] not in TEST_ROOMS:
+            found.append(f"{where}: not in a room folder (tests/<room>/: {sorted(TEST_ROOMS)})")
+        elif where.parts[0] not in COMMAND_ROOMS and _runs_commands(path.read_text()):
+            found.append(f"{where}: runs a command; command-line tests belong in tests/cli/")
+    return found
+
+
+def test_every_test_file_lives_in_its_room_and_only_cli_and_docs_run_commands():
+    """`make test ROOM=linear` runs the linear room's tests, through the library: a test
+    of what a command prints, refuses or writes lives in tests/cli/."""
+    assert _misplaced_tests(TESTS) == []
+    folders = {p.name for p in TESTS.iterdir() if p.is_dir()}
+    assert folders <= TEST_ROOMS | {"data", "__pycache__"}, folders - TEST_ROOMS
+
+
+@pytest.mark.parametrize(
+    "where, source, misplaced",
+    [
+        ("test_flat.py", "", True),
+        ("nowhere/test_x.py", "", True),
+        ("linear/deeper/test_x.py", "", True),
+        ("linear/test_x.py", "from conftest import load, run\n", True),
+        ("linear/test_x.py", "def f():\n    from railsym.cli import main\n", True),
+        # the module's name built here, so that this file names it in no string
+        (
+            "linear/test_x.py",
+            f"import sys\nARGV = [sys.executable, '-m', '{cli.__name__}']\n",
+            True,
+        ),
+        ("linear/test_x.py", f"CMD = f'{{exe}} -m {cli.__name__} params | head'\n", True),
+        ("linear/test_x.py", '"""Checks railsym.cli words."""\nfrom conftest import load\n', False),
+        ("linear/test_x.py", "from railsym.cli.options import MAX_CONFLICT_SIZE\n", False),
+        ("cli/test_x.py", "from conftest import run\n", False),
+        ("docs/test_x.py", "from conftest import run\n", False),
+    ],
+)
+def test_the_placement_rule_finds_a_misplaced_test(tmp_path, where, source, misplaced):
+    (tmp_path / where).parent.mkdir(parents=True, exist_ok=True)
+    (tmp_path / where).write_text(source)
+    assert bool(_misplaced_tests(tmp_path)) == misplaced
+
+
+#: How a run's peaks or crossings are found by hand: local maxima by neighbour
+#: comparison, sign changes, scipy's peak finders.
+PEAK_FINDING = re.compile(r"\[1:-1\]\s*>|\[1:-1\]\s*>=|signbit\(|find_peaks|argrel(max|extrema)")
+
+
+def test_one_module_finds_a_runs_peaks():
+    """A run's half-cycle peaks are found one way (nonlinear/envelope.py, which the ramp,
+    the fold from a ramp's cycle, the excitation method and the figures read); they were
+    found three ways, each a little differently."""
+    finders = sorted(
+        str(p.relative_to(SRC)) for p in SRC.rglob("*.py") if PEAK_FINDING.search(p.read_text())
+    )
+    assert finders == ["nonlinear/envelope.py"], finders
+
+
+def test_no_two_modules_import_each_other():
+    """The imports between railsym's modules form no cycle (nonlinear/compiled.py and
+    nonlinear/simulate.py imported each other; a cycle hides which one is the lower)."""
+    modules = {
+        ".".join(("railsym", *p.relative_to(SRC).with_suffix("").parts)): p for p in _modules()
+    }
+    graph = {}
+    for name, path in modules.items():
+        targets = {t for t in _imports(path) if t in modules and t != name}
+        targets |= {t.rpartition(".")[0] for t in _imports(path)} & set(modules) - {name}
+        graph[name] = targets
+    visiting, done = set(), set()
+
+    def visit(node, trail):
+        if node in done:
+            return
+        assert node not in visiting, " -> ".join([*trail, node])
+        visiting.add(node)
+        for nxt in graph[node]:
+            visit(nxt, [*trail, node])
+        visiting.discard(node)
+        done.add(node)
+
+    for name in graph:
+        visit(name, [])
+
+
+def test_one_routine_finds_where_the_hunting_methods_start():
+    """The Hopf point beside the linear critical speed over the caller's speed range is
+    found in hunting/hopf.py alone (start_point): it was found twice, once over a
+    hard-coded 5-700 km/h."""
+    callers = sorted(
+        str(p.relative_to(SRC)) for p in SRC.rglob("*.py") if "hopf_point(" in p.read_text()
+    )
+    assert callers == ["hunting/hopf.py"], callers
+
+
+def test_the_contract_needs_only_the_standard_library():
+    tree = ast.parse((SRC / "contract.py").read_text())
+    names = {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names}
+    names |= {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module}
+    assert not {n.split(".")[0] for n in names} & {"numpy", "scipy", "railsym", "matplotlib"}
+
+
+#: The code the size rule covers: the runtime and the generator (its models included).
+SIZED = (SRC, ROOT / "generator")
+
+
+def _functions():
+    for root in SIZED:
+        for path in sorted(root.rglob("*.py")):
+            for node in ast.walk(ast.parse(path.read_text())):
+                if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                    yield path.relative_to(ROOT), node
+
+
+def test_no_function_is_over_60_lines_or_takes_more_than_6_positional_parameters():
+    """In src/railsym and generator/: a long function is split into named steps, and what
+    goes beyond six positional parameters is an option, taken by keyword."""
+    too_big = []
+    for path, node in _functions():
+        positional = [a.arg for a in node.args.posonlyargs + node.args.args]
+        positional = [a for a in positional if a not in ("self", "cls")]
+        length = node.end_lineno - node.lineno + 1
+        if length > 60 or len(positional) > 6:
+            too_big.append(f"{path}:{node.lineno} {node.name}")
+    assert not too_big, too_big
+
+
+PUBLIC = [
+    "load",
+    "Vehicle",
+    "load_model",
+    "available_models",
+    "GeneratedModel",
+    "modes",
+    "critical_speed",
+    "root_locus",
+    "sensitivity",
+    "sweep",
+    "stability_map",
+    "eigen_derivatives",
+    "ride",
+    "state_space",
+    "NonlinearVehicle",
+    "simulate",
+    "nonlinear_critical_speed",
+    "KMH",
+    "track_setup",
+    "contact_table",
+    "equivalent_conicity",
+    "linear_contact",
+    "with_contact",
+    "on_profiles",
+    "curving_sensitivity",
+    "tradeoff",
+    "pareto_front",
+    "RailsymError",
+    "InputError",
+    "ParameterError",
+    "AnalysisError",
+]
+
+
+@pytest.mark.parametrize("name", PUBLIC)
+def test_the_public_api_is_importable_from_railsym(name):
+    """Also after every room is imported: a room named like a function (railsym.ride
+    was one) would replace the function by the module on the package."""
+    import importlib
+    import types
+
+    for path in SRC.rglob("*.py"):
+        parts = path.relative_to(SRC).with_suffix("").parts
+        if parts[-1] not in ("__init__", "__main__"):
+            importlib.import_module(".".join(("railsym", *parts)))
+    value = getattr(railsym, name)
+    assert value is not None and not isinstance(value, types.ModuleType), name
+    assert name in railsym.__all__
+
+
+def test_the_readme_lists_the_public_api():
+    text = (ROOT / "README.md").read_text()
+    for name in PUBLIC:
+        assert f"`{name}" in text or f"railsym.{name}" in text, name
+
+
+def test_readme_python_examples_run(tmp_path, monkeypatch):
+    """Every ```python block of the README runs as it is, top to bottom, in one namespace
+    (so the examples cannot rot)."""
+    monkeypatch.chdir(tmp_path)
+    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), re.S)
+    assert len(blocks) >= 2
+    namespace = {}
+    for block in blocks:
+        exec(compile(block, "README.md", "exec"), namespace)  # noqa: S102 - the README's own code
+
+
+def test_a_report_solves_each_block_once_per_speed(tmp_path):
+    """The report's modal table, critical speed, root locus, sensitivity and comparison
+    with the published figures all ask one vehicle: each speed-dependent block is solved
+    at most once per distinct speed (before: five separate state families)."""
+    from railsym.present.output import OutputFolder
+    from railsym.present.report import build
+
+    coach = railsym.load("icf37")
+    build(coach, OutputFolder(tmp_path / "report"))
+    dependent = {key: n for key, n in coach.solves.items() if key[1] is not None}
+    assert dependent, "the report solved nothing through its vehicle"
+    assert max(dependent.values()) == 1, [k for k, n in dependent.items() if n > 1][:5]
+    fixed = {key: n for key, n in coach.solves.items() if key[1] is None}
+    assert all(n == 1 for n in fixed.values())
