@@ -4,14 +4,14 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: setup generate regenerate test test-fast test-numpy lint format demo bench clean
+.PHONY: setup generate regenerate test test-fast test-numpy lint format docs doctest demo bench clean
 
 setup: $(STAMP)
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e '.[test,generate,plots,lint]'
+	$(PY) -m pip install --quiet -e '.[test,generate,plots,lint,docs]'
 	touch $(STAMP)
 
 # Rebuild generated/ from generator/ and templates/ (skips models whose sources are unchanged).
@@ -44,6 +44,14 @@ lint: $(STAMP)
 format: $(STAMP)
 	$(VENV)/bin/ruff check --fix .
 	$(VENV)/bin/ruff format .
+
+# The documentation site (docs/ and the API reference from the docstrings), warnings as
+# errors; and the docstrings' examples run as doctests.
+docs: $(STAMP)
+	$(PY) -m sphinx -E -W --keep-going -q -b html docs build/docs
+
+doctest: $(STAMP)
+	$(PY) -m pytest -p no:cacheprovider --doctest-modules src/railsym
 
 # The main job on the built-in ICF coach.
 demo: $(STAMP)
