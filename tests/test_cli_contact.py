@@ -60,14 +60,15 @@ def test_conicity_json_and_text(capsys, tmp_path):
 
 
 def readme_e1_command():
-    """The README's line that runs EN 15302 Annex E case E1, as argv after `railsym`."""
-    text = (ROOT / "README.md").read_text()
+    """The line of docs/commands.md that runs EN 15302 Annex E case E1, as argv after
+    `railsym`."""
+    text = (ROOT / "docs" / "commands.md").read_text()
     (line,) = [line for line in text.splitlines() if "conicity --wheel EN15302-A" in line]
     return shlex.split(line)[1:]
 
 
 def test_en15302_case_e1_as_the_readme_runs_it(capsys, tmp_path):
-    """The README's command for Annex E case E1 (wheels A, rail A, 1:20), as written there,
+    """The documented command for Annex E case E1 (wheels A, rail A, 1:20), as written there,
     and the same set-up at every reference amplitude: the equivalent conicity within the
     tolerance of EN 15302 (+-min(0.05, 0.5 tan gamma_e)) of the reference."""
     reference = np.loadtxt(DATA / "en15302" / "en15302_E1_conicity.dat")

@@ -1,4 +1,4 @@
-"""Numbers in README and tutorial come from commands this file reruns: each claim runs the
+"""Numbers in README and docs/ come from commands this file reruns: each claim runs the
 command the document shows and finds every quoted figure both in the command's output and
 in the document's text. Where a figure changes, the claim fails and names the command to
 rerun; the document is then updated from that output, never typed.
@@ -11,6 +11,7 @@ take minutes each, and make test-numpy checks that path's answers against the co
 ones instead."""
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -21,26 +22,26 @@ NONLINEAR = ["critical-speed", "--model", "icf37", "--params", PAPER_FIT, "--non
 
 #: (document, the command after `railsym`, figures quoted from its output)
 CLAIMS = [
-    ("README.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "600",
-                   "--cant-deficiency", "75", "--speed", "100"],
+    ("docs/curving.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "600",
+                         "--cant-deficiency", "75", "--speed", "100"],
      ["cant 154 mm", "shift +6.48 mm, attack +3.40 mrad, outer Y 19.4 kN Q 70.4 kN Y/Q 0.28",
       "shift +0.98 mm, attack -0.21 mrad", "Y_qst: 19.4 kN"]),
-    ("README.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "300",
-                   "--cant-deficiency", "75", "--speed", "70"],
+    ("docs/curving.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "300",
+                         "--cant-deficiency", "75", "--speed", "70"],
      ["shift +6.74 mm, attack +7.77 mrad, outer Y 31.3 kN Q 70.2 kN Y/Q 0.45"]),
-    ("README.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "600", "--cant",
-                   "100", "--speed", "80", "--contact-smoothing", "0"],
+    ("docs/curving.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "600", "--cant",
+                         "100", "--speed", "80", "--contact-smoothing", "0"],
      ["shift +5.51 mm, attack +4.18 mrad", "Y/Q 0.48", "inner Y/Q 0.36"]),
-    ("README.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "300",
-                   "--cant-deficiency", "75", "--speed", "70", "--two-point"],
+    ("docs/curving.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "300",
+                         "--cant-deficiency", "75", "--speed", "70", "--two-point"],
      ["shift +6.77 mm, attack +8.02 mrad, outer Y 32.7 kN Q 69.4 kN Y/Q 0.47 flange (flange "
       "point Y 32.7 kN Q 69.4 kN at 26 deg)", "13 %"]),
-    ("README.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "1000",
-                   "--cant-deficiency", "75", "--speed", "100", "--two-point"],
+    ("docs/curving.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "1000",
+                         "--cant-deficiency", "75", "--speed", "100", "--two-point"],
      ["shift +5.84 mm, attack +1.70 mrad, outer Y 11.1 kN Q 67.6 kN Y/Q 0.16 flange (flange "
       "point Y 11.1 kN Q 66.6 kN at 18 deg)"]),
-    ("README.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "300",
-                   "--cant-deficiency", "75", "--speed", "70"],
+    ("docs/curving.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "300",
+                         "--cant-deficiency", "75", "--speed", "70"],
      ["up to 7.73 kN, 11 % of Q", "normal load (10 % more)"]),
     ("docs/tutorial.md", ["curving", "--model", "icf37", *PROFILES, "--radius", "300",
                           "--cant-deficiency", "75", "--speed", "70", "--two-point"],
@@ -90,41 +91,45 @@ CLAIMS = [
                                    "friction", "creep_longitudinal", "--output", "OUT"],
      ["largest wear number T gamma 246.7 N at rear_leading_wheelset outer wheel", "+1.0474",
       "+0.5792", "+0.1397", "-0.1039"]),
-    ("README.md", ["sensitivity", "--model", "icf37", *PROFILES, "--curve",
-                   "R=600,deficiency=75mm,speed=100", "--objective", "attack", "--output",
-                   "OUT"],
+    ("docs/curving.md", ["sensitivity", "--model", "icf37", *PROFILES, "--curve",
+                         "R=600,deficiency=75mm,speed=100", "--objective", "attack", "--output",
+                         "OUT"],
      ["3.397 mrad", "+0.9577", "+0.3003", "-0.3769"]),
     ("README.md", ["critical-speed", "--model", "icf37", "--speed-range", "5", "600"],
      ["439.5 km/h"]),
-    ("README.md", ["critical-speed", "--model", "icf37", "--speed-range", "5", "600", *PROFILES],
-     ["conicity 0.1648", "417.6 km/h"]),
-    ("README.md", ["critical-speed", "--model", "icf37", "--speed-range", "5", "600", "--set",
-                   "conicity=0.1648"], ["413.4 km/h"]),
-    ("README.md", ["sweep", "--model", "icf37", "--speed-range", "5", "600", "--amplitudes", "1",
-                   "4", *PROFILES, "--output", "OUT"], ["313.1", "449.5"]),
-    ("README.md", ["critical-speed", "--model", "icf37", "--params", PAPER_FIT, *PROFILES,
-                   "--amplitude", "0", "--speed-range", "5", "700"], ["555.8 km/h"]),
-    ("README.md", ["critical-speed", "--model", "icf37", "--nonlinear", *PROFILES, "--method",
-                   "fold", "--speeds", "450", "100", "--kick", "5mm", "--speed-range", "5",
-                   "900"], ["319.5 km/h"]),
+    ("docs/commands.md", ["critical-speed", "--model", "icf37", "--speed-range", "5", "600",
+                          *PROFILES], ["conicity 0.1648", "417.6 km/h"]),
+    ("docs/commands.md", ["critical-speed", "--model", "icf37", "--speed-range", "5", "600",
+                          "--set", "conicity=0.1648"], ["413.4 km/h"]),
+    ("docs/commands.md", ["sweep", "--model", "icf37", "--speed-range", "5", "600",
+                          "--amplitudes", "1", "4", *PROFILES, "--output", "OUT"],
+     ["313.1", "449.5"]),
+    ("docs/nonlinear.md", ["critical-speed", "--model", "icf37", "--params", PAPER_FIT,
+                           *PROFILES, "--amplitude", "0", "--speed-range", "5", "700"],
+     ["555.8 km/h"]),
+    ("docs/nonlinear.md", ["critical-speed", "--model", "icf37", "--nonlinear", *PROFILES,
+                           "--method", "fold", "--speeds", "450", "100", "--kick", "5mm",
+                           "--speed-range", "5", "900"], ["319.5 km/h"]),
     ("docs/tutorial.md", [*NONLINEAR, "--speed-range", "5", "700", "--method", "fold",
                           "--speeds", "450", "100", "--kick", "5mm", "--ramp-rate", "5"],
      ["553.4 km/h", "-0.000481"]),
-    ("README.md", ["bifurcation", "--model", "wheelset_restrained", "--creep-law", "linear",
-                   "--wheel", "S1002", "--rail", "60E1", "--gauge", "standard", "--set",
-                   "rolling_radius=0.4575", "--contact-smoothing", "0", "--start-amplitude",
-                   "0.02mm", "--points", "110", "--speed-range", "5", "600", "--output", "OUT"],
+    ("docs/nonlinear.md", ["bifurcation", "--model", "wheelset_restrained", "--creep-law",
+                           "linear", "--wheel", "S1002", "--rail", "60E1", "--gauge",
+                           "standard", "--set", "rolling_radius=0.4575", "--contact-smoothing",
+                           "0", "--start-amplitude", "0.02mm", "--points", "110",
+                           "--speed-range", "5", "600", "--output", "OUT"],
      ["490.3 km/h", "159.5 km/h"]),
-    ("README.md", [*NONLINEAR, "--speed-range", "5", "600", "--method", "excitation",
-                   "--speeds", "300", "560", "--step", "10", "--kick", "5mm"],
+    ("docs/nonlinear.md", [*NONLINEAR, "--speed-range", "5", "600", "--method", "excitation",
+                           "--speeds", "300", "560", "--step", "10", "--kick", "5mm"],
      ["340.0 km/h", "died out at 330"]),
-    ("README.md", [*NONLINEAR, "--speed-range", "5", "600", "--method", "ramp", "--speeds",
-                   "360", "100", "--kick", "5mm"], ["241.1 km/h"]),
+    ("docs/nonlinear.md", [*NONLINEAR, "--speed-range", "5", "600", "--method", "ramp",
+                           "--speeds", "360", "100", "--kick", "5mm"], ["241.1 km/h"]),
     ("docs/tutorial.md", [*NONLINEAR, "--speed-range", "5", "600", "--method", "ramp",
                           "--speeds", "360", "100", "--kick", "5mm"], ["241.1 km/h"]),
-    ("README.md", ["simulate", "--model", "icf37", "--params", PAPER_FIT, "--speed", "450",
-                   "--duration", "10", "--kick", "5mm", *PROFILES, "--no-plots",
-                   "--output", "OUT"], ["6.4", "36.3 kN", "24.7 kN", "24.6 m/s", "5.39 m/s"]),
+    ("docs/nonlinear.md", ["simulate", "--model", "icf37", "--params", PAPER_FIT, "--speed",
+                           "450", "--duration", "10", "--kick", "5mm", *PROFILES, "--no-plots",
+                           "--output", "OUT"],
+     ["6.4", "36.3 kN", "24.7 kN", "24.6 m/s", "5.39 m/s"]),
     ("docs/tutorial.md", ["simulate", "--model", "icf37", "--params", PAPER_FIT, "--speed",
                           "450", "--duration", "10", "--kick", "5mm", *PROFILES, "--no-plots",
                           "--output", "OUT"], ["6.4", "36.3 kN", "24.6 m/s"]),
@@ -156,15 +161,15 @@ def test_a_documented_figure_is_what_its_command_prints(tmp_path, capsys, docume
         assert _said(document, figure), f"{document} does not quote {figure!r}"
 
 
-def test_the_readme_ride_table_is_what_ride_prints(tmp_path, capsys):
-    """The README's ride block is the command's table at 80 km/h on FRA class 4."""
-    text = (ROOT / "README.md").read_text()
+def test_the_documented_ride_table_is_what_ride_prints(tmp_path, capsys):
+    """The ride block of docs/commands.md is the command's table at 80 km/h on FRA class 4."""
+    text = (ROOT / "docs" / "commands.md").read_text()
     block = text.split("ride --model icf37 --speed 80 --track fra-4")[1].split("```text\n")[1]
     expected = block.split("```")[0].splitlines()
     code, out, _ = run(capsys, "--quiet", "ride", "--model", "icf37", "--speed", "80",
                        "--track", "fra-4", "--output", str(tmp_path))  # fmt: skip
     lines = out.splitlines()
-    assert code == 0 and lines[1 : 1 + len(expected)] == expected
+    assert code == 0 and len(expected) == 7 and lines[1 : 1 + len(expected)] == expected
 
 
 BRANCH = DATA / "branch-icf37-s1002-mu0.4"
@@ -172,7 +177,7 @@ BRANCH = DATA / "branch-icf37-s1002-mu0.4"
 
 @needs_compiler
 def test_the_stored_branch_is_todays_and_gives_the_documents_events(tmp_path, capsys):
-    """The README's and tutorial's figures of the mu 0.4 branch (tori, folds, the Hopf
+    """docs/nonlinear.md's and the tutorial's figures of the mu 0.4 branch (tori, folds, the Hopf
     point) are those of the stored branch, whose first 20 orbits a run today repeats to
     the printed digit."""
     code, _, err = run(capsys, "--quiet", "bifurcation", "--model", "icf37", "--params",
@@ -197,4 +202,13 @@ def test_the_stored_branch_is_todays_and_gives_the_documents_events(tmp_path, ca
     assert {("torus", "430.6"), ("torus", "312.0"), ("fold", "245.8")} <= events
     assert f"{summary['hopf_speed_km_h']:.1f}" == "553.4"
     for figure in ("430.6 and 312.0 km/h", "245.8 km/h", "553.4 km/h", "482.8-484.2 km/h"):
-        assert _said("README.md", figure), figure
+        assert _said("docs/nonlinear.md", figure), figure
+    assert _said("README.md", "245.8 km/h")  # the README's tour quotes the fold
+
+
+def test_the_readmes_equation_is_the_generated_latex():
+    """The README's excerpt of the equations of motion is generated/icf37.tex's, line for
+    line (make generate rewrites it; the excerpt is copied, so it is checked)."""
+    text = (ROOT / "README.md").read_text()
+    (excerpt,) = re.findall(r"```latex\n(.*?)```", text, flags=re.S)
+    assert excerpt.count("\n") == 4 and excerpt in (ROOT / "generated" / "icf37.tex").read_text()

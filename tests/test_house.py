@@ -204,21 +204,161 @@ def test_the_public_api_is_importable_from_railsym(name):
     assert name in railsym.__all__
 
 
-def test_the_readme_lists_the_public_api():
-    text = (ROOT / "README.md").read_text()
+def test_the_python_page_lists_the_public_api():
+    text = (ROOT / "docs" / "python.md").read_text()
     for name in PUBLIC:
         assert f"`{name}" in text or f"railsym.{name}" in text, name
 
 
-def test_readme_python_examples_run(tmp_path, monkeypatch):
-    """Every ```python block of the README runs as it is, top to bottom, in one namespace
-    (so the examples cannot rot)."""
+#: The pages whose ```python blocks are examples to run (the tutorial's is a model file,
+#: which tests/test_tutorial.py generates; building-blocks.md's are fragments of one).
+EXAMPLE_PAGES = ["README.md", "docs/python.md", "docs/nonlinear.md"]
+
+
+@pytest.mark.parametrize("page", EXAMPLE_PAGES)
+def test_the_documents_python_examples_run(tmp_path, monkeypatch, page):
+    """Every ```python block of README and these pages runs as it is, top to bottom, in
+    one namespace a page (so the examples cannot rot)."""
     monkeypatch.chdir(tmp_path)
-    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), re.S)
-    assert len(blocks) >= 2
+    blocks = re.findall(r"```python\n(.*?)```", (ROOT / page).read_text(), re.S)
+    assert blocks, page
     namespace = {}
     for block in blocks:
-        exec(compile(block, "README.md", "exec"), namespace)  # noqa: S102 - the README's own code
+        exec(compile(block, page, "exec"), namespace)  # noqa: S102 - the page's own code
+
+
+def test_no_example_page_is_left_unrun():
+    """4 blocks before the README was split (it held them all); a page with a new block
+    joins EXAMPLE_PAGES or the reason above."""
+    pages = {p: (ROOT / p).read_text().count("```python") for p in DOCUMENTS}
+    assert sum(pages[p] for p in EXAMPLE_PAGES) == 4
+    assert {p for p, n in pages.items() if n} - set(EXAMPLE_PAGES) == {
+        "docs/tutorial.md",
+        "docs/building-blocks.md",
+    }
+
+
+#: The command lines of README.md and docs/*.md that a test runs, each with its test (in
+#: tests/), and those no test runs (installing, long runs, files of the reader's own, a
+#: figure's making): every line in a ```sh block is in one list or the other, so a new
+#: command in the documents is either run by a test or listed here on purpose.
+COMMANDS_A_TEST_RUNS = """
+test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --speed-range 5 600
+test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --speed-range 5 600 --wheel S1002 --rail 60E1 --gauge 1676 --flange-back 1600
+test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --speed-range 5 600 --set conicity=0.1648
+test_cli_contact.py: .venv/bin/railsym conicity --wheel EN15302-A --rail EN15302-rail-A --gauge 1435 --flange-back 1360 --inclination 1:20 --amplitudes 1 2 3 4 5 6 7
+test_doc_numbers.py: railsym curving --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --radius 600 --cant-deficiency 75 --speed 100
+test_doc_numbers.py: railsym curving ... --radius 300 --cant-deficiency 75 --speed 70
+test_doc_numbers.py: railsym curving ... --radius 300 --cant-deficiency 75 --speed 70 --two-point
+test_doc_numbers.py: railsym curving ... --radius 1000 --cant-deficiency 75 --speed 100 --two-point
+test_doc_numbers.py: railsym tradeoff --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --vary primary_longitudinal_stiffness=0.3:3x --curve R=600,deficiency=75mm,speed=100 --output out/
+test_doc_numbers.py: railsym tradeoff --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --vary primary_longitudinal_stiffness=0.3:3x --vary primary_lateral_stiffness=0.3:3x --curve R=600,deficiency=75mm,speed=100 --points 16 --output out/
+test_doc_numbers.py: railsym tradeoff --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --vary primary_longitudinal_stiffness=0.3:3x --curve R=600,deficiency=75mm,speed=100 --nonlinear --speed-range 5 1000 --output out/
+test_doc_numbers.py: railsym sensitivity --model icf37 --wheel S1002 --rail 60E1 --gauge 1676 --flange-back 1600 --speed-range 5 600 --parameters primary_longitudinal_stiffness semi_wheelbase
+test_doc_numbers.py: railsym sensitivity --model icf37 --wheel S1002 --rail 60E1 --gauge 1676 --flange-back 1600 --curve R=600,deficiency=75mm,speed=100 --parameters primary_longitudinal_stiffness semi_wheelbase friction creep_longitudinal
+test_doc_numbers.py: .venv/bin/railsym simulate --model icf37 --params icf_gs_loaded_calibrated --speed 450 --duration 10 --kick 5mm --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --output out/below
+test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --params icf_gs_loaded_calibrated --nonlinear --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed-range 5 600 --method excitation --speeds 300 560 --step 10 --kick 5mm
+test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --params icf_gs_loaded_calibrated --nonlinear --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed-range 5 600 --method ramp --speeds 360 100 --kick 5mm
+test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --params icf_gs_loaded_calibrated --nonlinear --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed-range 5 700 --method fold --speeds 450 100 --kick 5mm --ramp-rate 5
+test_doc_numbers.py: .venv/bin/railsym simulate --model icf37 --params icf_gs_loaded_calibrated --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed 450 --kick 5mm --duration 10 --output below
+test_doc_numbers.py: railsym curving --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --radius 300 --cant-deficiency 75 --speed 70 --json --output out/curve-300
+test_tutorial.py: .venv/bin/railsym modes --model my_bogie --speed 100
+test_tutorial.py: .venv/bin/railsym critical-speed --model my_bogie --speed-range 20 500
+test_tutorial.py: .venv/bin/railsym ride --model icf37 --speed 120 --track erri-low
+test_tutorial.py: .venv/bin/railsym conicity --wheel S1002 --rail 60E1 --gauge 1435 --flange-back 1360 --inclination 1:40 --amplitudes 1 2 3 4 6 --output profiles
+test_tutorial.py: .venv/bin/railsym conicity --wheel my_wheel.csv --rail 60E1 --gauge 1435 --output profiles/my_wheel
+test_tutorial.py: .venv/bin/railsym critical-speed --model my_bogie --speed-range 20 500 --wheel S1002 --rail 60E1 --gauge 1435
+"""  # noqa: E501
+COMMANDS_NO_TEST_RUNS = """
+.venv/bin/railsym bifurcation --model icf37 --params icf_gs_loaded_calibrated --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --friction 0.4 --points 170 --speed-range 5 700 --output bif
+.venv/bin/railsym bifurcation --model icf37 --params icf_gs_loaded_calibrated --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --friction 0.4 --points 40 --speed-range 5 600 --output out/bif [--json]
+.venv/bin/railsym calibrate --model icf37 --calibration sharma2013 --samples 24 --starts 4 --output earlier-fit
+.venv/bin/railsym calibrate --model icf37 --calibration sharma2013_all_absolute --samples 60 --starts 6 --conflicts --conflict-size 3 --output study-absolute
+.venv/bin/railsym calibrate --model icf37 --calibration sharma2013_all_relative --samples 60 --starts 6 --conflicts --output study-relative
+.venv/bin/railsym calibrate --model icf37 --output DIR
+.venv/bin/railsym calibrate --model icf37 --samples 24 --starts 4 --output sourced-fit
+.venv/bin/railsym conicity --wheel S1002 --rail 60E1 --gauge 1435 --flange-back 1360 --inclination 1:40 --amplitudes 1 2 3 4 6 --output DIR
+.venv/bin/railsym conicity --wheel my_wheel.csv --rail 60E1 --gauge 1435 --output DIR
+.venv/bin/railsym contact --wheel S1002 --rail 60E1 --gauge 1435 --shifts -6 0 6 --output DIR [--json]
+.venv/bin/railsym critical-speed --model icf37 --params SET --wheel S1002 --rail 60E1 --gauge 1676 --flange-back 1600
+.venv/bin/railsym critical-speed --model icf37 --params icf_gs_loaded_calibrated --nonlinear --wheel S1002 --gauge indian-broad --speed-range 5 600 --json
+.venv/bin/railsym critical-speed --model icf37 [--speed-range 5 400] [--threshold 0.05] [--json]
+.venv/bin/railsym critical-speed --model wheelset_restrained --nonlinear --creep-law linear --wheel S1002 --rail 60E1 --gauge standard --speed-range 5 600 --method excitation --speeds 150 250 --step 1 --kick 1mm [--duration 10] [--json]
+.venv/bin/railsym critical-speed --model wheelset_restrained --nonlinear --creep-law linear --wheel S1002 --rail 60E1 --gauge standard --speed-range 5 600 --method ramp --speeds 250 100 --ramp-rate 1 --kick 1mm [--json]
+.venv/bin/railsym curving --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --radius 600 --cant-deficiency 75 --speed 100
+.venv/bin/railsym equations --model icf37 > icf37.tex
+.venv/bin/railsym equations --model my_bogie > my_bogie.tex
+.venv/bin/railsym locus --model icf37 --output DIR
+.venv/bin/railsym models
+.venv/bin/railsym modes --model icf37 --speed 80
+.venv/bin/railsym modes --model icf37 --speed 80 [--json] [--set conicity=0.2] [--params FILE]
+.venv/bin/railsym params --model icf37 --template
+.venv/bin/railsym params --model icf37 [--json]
+.venv/bin/railsym params --model my_bogie --template > my_bogie_set.toml
+.venv/bin/railsym report --model icf37 --output DIR
+.venv/bin/railsym report --model icf37 --params icf_gs_loaded_calibrated --simulate 300 450 --output DIR
+.venv/bin/railsym report --model icf37 --params icf_gs_sharma2013_inferred_absolute --published sharma2013_all_absolute --output report-inferred
+.venv/bin/railsym report --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed-range 5 600 --tradeoff primary_longitudinal_stiffness=0.3:3x --curve R=600,deficiency=75mm,speed=100 --output DIR
+.venv/bin/railsym report --model my_bogie --output my_bogie_report
+.venv/bin/railsym ride --model icf37 --speed 80 --track fra-4 [--points seat=5,1,1.6] [--json]
+.venv/bin/railsym ride --model icf37 --speeds 40 160 --step 10 --track fra-4 --output DIR
+.venv/bin/railsym sensitivity --model icf37 --wheel S1002 --rail 60E1 --gauge standard --curve R=600,cant=75mm,speed=80 [--objective attack|T_gamma|Y_over_Q|sum_Y]
+.venv/bin/railsym sensitivity --model icf37 [--parameters 'primary_*' conicity]
+.venv/bin/railsym simulate --model icf37 --params icf_gs_loaded_calibrated --ramp 450 300 --duration 20 --kick 5mm --wheel S1002 --gauge indian-broad --creep-law polach --surface wet --output out/ramp [--json]
+.venv/bin/railsym simulate --model icf37 --params icf_gs_loaded_calibrated --speed 120 --track fra-5 --seed 1 ...
+.venv/bin/railsym simulate --model icf37 --params icf_gs_loaded_calibrated --speed 120 --track-record line.csv ...
+.venv/bin/railsym simulate --model icf37 --params icf_gs_loaded_calibrated --speed 200 300 450 --duration 10 --kick 5mm --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --output out/speeds
+.venv/bin/railsym simulate --model icf37 --params icf_gs_loaded_calibrated --speed 450 --duration 10 --kick 5mm --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --view --no-plots --output out/below
+.venv/bin/railsym simulate --model icf37 --params icf_gs_loaded_calibrated --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed 560 --kick 0.5mm --duration 30 --output above
+.venv/bin/railsym simulate --model icf37 --params icf_gs_loaded_calibrated --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed 560 --kick 0.5mm --duration 30 --output out/above
+.venv/bin/railsym study --model icf37 --design monte-carlo --samples 500 --vary 'primary_*=20%' --output DIR [--workers 2 | --scheduler local|ADDRESS]
+.venv/bin/railsym study --model icf37 --params icf_gs_loaded_calibrated --nonlinear --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --friction 0.4 --speed-range 5 700 --design oat --levels 3 --vary 'primary_longitudinal_stiffness=30%' --vary 'secondary_lateral_damping=30%' --workers 2 --output out/nonlinear-study
+.venv/bin/railsym study --model icf37 --params icf_gs_loaded_calibrated --nonlinear --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --friction 0.4 --speed-range 5 700 --design oat --levels 3 --vary 'secondary_lateral_damping=30%' --workers 2 --output damping
+.venv/bin/railsym study --model icf37 --params icf_gs_loaded_calibrated --nonlinear --wheel S1002 --rail 60E1 --gauge indian-broad --friction 0.4 --speed-range 5 700 --design oat --vary 'secondary_lateral_damping=30%' --output DIR
+.venv/bin/railsym study --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed-range 5 600 --design oat --vary 'primary_longitudinal_stiffness=20%' --curve R=600,deficiency=75mm,speed=100 --output DIR
+.venv/bin/railsym sweep --model icf37 --parameter conicity --values 0.05 0.1 0.2 0.4 [--map]
+.venv/bin/railsym sweep --model icf37 --speed-range 5 600 --amplitudes 1 2 3 4 6 --wheel S1002 --rail 60E1 --gauge 1676
+.venv/bin/railsym sweep --nonlinear --model icf37 --params icf_gs_loaded_calibrated --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed-range 5 700 --parameter friction --values 0.2 0.4 --points 170 --workers 2 --output friction
+.venv/bin/railsym sweep --nonlinear --model wheelset_restrained --creep-law linear --wheel S1002 --rail 60E1 --gauge standard --speed-range 5 700 --points 110 --start-amplitude 0.02mm --parameter restraint_yaw_stiffness --values 4e6 6e6 8e6 1e7 1.2e7 --workers 2 --output out/nonlinear-sweep [--json]
+.venv/bin/railsym tradeoff --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --vary primary_longitudinal_stiffness=0.3:3x --curve R=600,deficiency=75mm,speed=100 --nonlinear --speed-range 5 1000 --output DIR
+.venv/bin/railsym tradeoff --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --vary primary_longitudinal_stiffness=0.3:3x --curve R=600,deficiency=75mm,speed=100 --output DIR
+.venv/bin/railsym view --model icf37 --speed 460 --speed-range 50 500 --output modes.html
+.venv/bin/railsym view --model my_bogie --speed 260 --speed-range 50 300 --output my_bogie_modes.html
+cp run/curving.png docs/figures/dynamic-curving-icf37-600m.png
+make demo
+make generate
+make test
+railsym curving ... --radii 3000 2000 1500 1200 1000 800 700 600 500 400 350 300 250 200 --cant 100 --speed 80
+railsym report --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed-range 5 600 --tradeoff primary_longitudinal_stiffness=0.3:3x --curve R=600,deficiency=75mm,speed=100 --output out/
+railsym simulate --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --curve 600 --cant 100 --speed 80 --duration 25 --kick 0 --output run
+"""  # noqa: E501
+DOCUMENTS = ["README.md", *sorted(str(p.relative_to(ROOT)) for p in (ROOT / "docs").glob("*.md"))]
+
+
+def command_lines(text):
+    """The command lines of a Markdown text's ```sh blocks: continuations joined, comments
+    and blank lines left out, spaces collapsed."""
+    lines = []
+    for block in re.findall(r"```sh\n(.*?)```", text, flags=re.S):
+        for line in re.sub(r"\\\n\s*", " ", block).splitlines():
+            line = line.split("  #")[0].split(" # ")[0].strip()
+            if line and not line.startswith("#"):
+                lines.append(" ".join(line.split()))
+    return lines
+
+
+def test_every_documented_command_is_run_by_a_test_or_listed():
+    run = dict(line.split(": ", 1)[::-1] for line in COMMANDS_A_TEST_RUNS.strip().splitlines())
+    listed = set(COMMANDS_NO_TEST_RUNS.strip().splitlines())
+    documented = {line for doc in DOCUMENTS for line in command_lines((ROOT / doc).read_text())}
+    assert len(documented) > 80, "the documents' command lines were not found"
+    unknown = sorted(documented - set(run) - listed)
+    assert not unknown, f"run these in a test or list them in COMMANDS_NO_TEST_RUNS: {unknown}"
+    gone = sorted((set(run) | listed) - documented)
+    assert not gone, f"listed but no longer in the documents: {gone}"
+    assert not set(run) & listed
+    for line, test in run.items():
+        assert (ROOT / "tests" / test).exists(), f"{line}: {test} is not a test file"
 
 
 def test_a_report_solves_each_block_once_per_speed(tmp_path):

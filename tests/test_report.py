@@ -1,4 +1,4 @@
-"""The report's comparison with the published figures, and the README that quotes it."""
+"""The report's comparison with the published figures, and docs/icf-coach.md that quotes it."""
 
 import re
 
@@ -9,7 +9,7 @@ from railsym.present.report import published_comparison
 
 
 def readme_table():
-    text = (ROOT / "README.md").read_text()
+    text = (ROOT / "docs" / "icf-coach.md").read_text()
     lines = text.splitlines()
     start = next(k for k, line in enumerate(lines) if line.startswith("| figure ("))
     end = next(k for k in range(start, len(lines)) if not lines[k].startswith("|"))
@@ -24,8 +24,9 @@ def coach_rows():
 
 
 def test_readme_comparison_is_the_reports(coach_rows):
-    """README and report agree on every figure, the onset mode included (they are the same
-    function's output; paste the expected lines below into the README when they change)."""
+    """docs/icf-coach.md and the report agree on every figure, the onset mode included (they
+    are the same function's output; paste the expected lines below into docs/icf-coach.md
+    when they change)."""
     assert readme_table() == coach_rows, "\n" + "\n".join(coach_rows)
 
 

@@ -280,14 +280,14 @@ def test_the_other_commands_refuse_two_points_where_they_cannot_be(capsys, tmp_p
     assert not (tmp_path / "out").exists()
 
 
-def test_the_hertz_springs_and_the_two_point_band_are_the_readmes():
-    """Each point's linearised Hertz stiffness 1.5 N0 / delta0 at the static load (the
-    README's 1.46 GN/m on the tread, 0.87 GN/m on the flange root, an approach of about
-    0.06 mm), and the band of shifts where a wheel at its static load stands on both
+def test_the_hertz_springs_and_the_two_point_band_are_the_documented_ones():
+    """Each point's linearised Hertz stiffness 1.5 N0 / delta0 at the static load
+    (docs/curving.md's 1.46 GN/m on the tread, 0.87 GN/m on the flange root, an approach
+    of about 0.06 mm), and the band of shifts where a wheel at its static load stands on both
     points (5.3 to 5.9 mm: the load moves from tread to flange over 0.6 mm)."""
     from scipy.optimize import brentq
 
-    readme = (ROOT / "README.md").read_text()
+    readme = (ROOT / "docs" / "curving.md").read_text()
     two = NonlinearVehicle(vehicle("icf37"), table=table(), creep="linear", two_point=True)
     contacts = two.contacts
     tread, flange = contacts.hertz[0]

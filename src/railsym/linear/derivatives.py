@@ -41,8 +41,31 @@ class EigenDerivatives:
 
 
 def eigen_derivatives(vehicle, speed, *, parameters=True) -> EigenDerivatives:
-    """Eigenvalues of the state matrix at `speed` [m/s] and their exact derivatives (by
-    speed, and by every parameter unless `parameters` is false)."""
+    """Eigenvalues of the state matrix at `speed` and their exact derivatives, by speed and
+    by every parameter: what the sensitivities and the critical speed's Newton steps use.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    speed : float
+        The speed [m/s].
+    parameters : bool
+        Also the derivatives by every parameter (else by speed only).
+
+    Returns
+    -------
+    EigenDerivatives
+        ``.values`` the eigenvalues, ``.by_speed``, ``.by_parameter`` (eigenvalues x
+        parameters, in ``.parameter_names`` order).
+
+    Examples
+    --------
+    >>> import railsym
+    >>> found = railsym.eigen_derivatives(railsym.load("wheelset_restrained"), 30.0)
+    >>> found.by_parameter.shape == (len(found.values), len(found.parameter_names))
+    True
+    """
     model, p = vehicle.model, vehicle.vector
     M, C, K = vehicle.matrices(speed)
     n = M.shape[0]

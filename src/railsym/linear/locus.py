@@ -104,7 +104,31 @@ class RootLocus:
 
 
 def root_locus(vehicle, speeds, *, progress=None) -> RootLocus:
-    """Eigenvalues at each speed [m/s], each column one mode tracked by MAC."""
+    """Eigenvalues against speed, each column one mode tracked by MAC, so that a mode keeps
+    its column where frequencies cross.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    speeds : sequence of float
+        The speeds [m/s], increasing.
+    progress : callable, optional
+        Called as speeds are done (the command line's progress bar).
+
+    Returns
+    -------
+    RootLocus
+        ``.eigenvalues`` (speeds x modes), ``.frequencies_hz``, ``.damping_ratios``,
+        ``.csv_text()``.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> locus = railsym.root_locus(railsym.load("wheelset_restrained"), [10.0, 20.0, 30.0])
+    >>> locus.eigenvalues.shape
+    (3, 4)
+    """
     speeds = np.asarray(speeds, dtype=float)
     n_states = 2 * vehicle.n
     tracked = np.zeros((len(speeds), n_states), dtype=complex)

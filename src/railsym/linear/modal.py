@@ -165,9 +165,37 @@ class ModalResult:
 
 
 def modes(vehicle, speed) -> ModalResult:
-    """All eigenvalues of the state matrix at `speed` [m/s], classified, named and sorted:
-    the vehicle's spectrum (block by block), which the critical speed and the root locus
-    share, so that a mode has one name and one verdict everywhere."""
+    """All eigenvalues of the state matrix at `speed`, classified, named and sorted.
+
+    They come from the vehicle's spectrum (block by block), which the critical speed and
+    the root locus share, so that a mode has one name and one verdict everywhere.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle (``railsym.load``).
+    speed : float
+        The speed [m/s].
+
+    Returns
+    -------
+    ModalResult
+        ``.modes`` every eigenvalue, ``.pairs`` each complex pair once with the aperiodic
+        modes first, ``.unstable``, ``.undamped``; each mode with its frequency, damping
+        ratio, name and shape.
+
+    Raises
+    ------
+    railsym.AnalysisError
+        A coordinate that nothing restrains, naming it.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> result = railsym.modes(railsym.load("wheelset_restrained"), 100 / 3.6)
+    >>> [mode.name for mode in result.pairs], result.unstable
+    (['wheelset lateral', 'wheelset lateral-yaw', 'wheelset lateral-yaw (2)'], [])
+    """
     found = vehicle.spectrum(speed, vectors=True)
     vehicle.check_restrained(speed)  # after the mass checks of the vehicle
     return ModalResult(

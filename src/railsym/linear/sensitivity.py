@@ -139,12 +139,46 @@ def sensitivity(
     grid=5 * KMH,
     progress=None,
 ) -> SensitivityResult:
-    """Elasticity (dVc/Vc)/(dp/p) of the linear critical speed to each parameter.
+    """Elasticity (dVc/Vc)/(dp/p) of the linear critical speed to each parameter: which
+    value moves the critical speed most, per cent for per cent.
 
-    method "exact": from the exact derivatives of the crossing eigenvalue (one
-    eigen-decomposition at the crossing, polished by Newton steps); "fd": central
-    differences of relative size `step` on a critical-speed grid `grid` (a cross-check;
-    parameters at zero are skipped)."""
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    names : list of str, optional
+        Parameter names or patterns (``'primary_*'``); None takes every parameter.
+    method : {"exact", "fd"}
+        "exact": from the exact derivatives of the crossing eigenvalue (one
+        eigen-decomposition at the crossing, polished by Newton steps); "fd": central
+        differences of relative size `step` (a cross-check; parameters at zero are skipped).
+    step : float
+        The relative step of "fd".
+    speed_range : tuple of float
+        Where the critical speed is sought (low, high) [m/s].
+    grid : float
+        The critical-speed grid [m/s] of "fd".
+    progress : callable, optional
+        Called as parameters are done.
+
+    Returns
+    -------
+    SensitivityResult
+        ``.critical_speed`` and ``.rows``, one ``Elasticity`` a parameter.
+
+    Raises
+    ------
+    railsym.AnalysisError
+        No critical speed in `speed_range` (nothing to differentiate).
+
+    Examples
+    --------
+    >>> import railsym
+    >>> found = railsym.sensitivity(railsym.load("wheelset_restrained"),
+    ...                             ["restraint_yaw_stiffness"], speed_range=(1, 200))
+    >>> round(found.rows[0].elasticity, 3)
+    0.714
+    """
     names = list(names or vehicle.model.parameter_names)
     if method == "exact":
         return _exact(vehicle, names, speed_range, progress)
@@ -233,7 +267,34 @@ class Sweep:
 
 
 def sweep(vehicle, name, values, *, speed_range=SPEED_RANGE, progress=None) -> Sweep:
-    """Linear critical speed for each value of one parameter (a new vehicle per value)."""
+    """The linear critical speed for each value of one parameter (a new vehicle per value).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle at its other values.
+    name : str
+        The parameter.
+    values : sequence of float
+        Its values, in its unit.
+    speed_range : tuple of float
+        Where each critical speed is sought (low, high) [m/s].
+    progress : callable, optional
+        Called as values are done.
+
+    Returns
+    -------
+    Sweep
+        ``.rows``: per value its critical speed and mode.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> found = railsym.sweep(railsym.load("wheelset_restrained"), "conicity", [0.1, 0.2],
+    ...                       speed_range=(1, 200))
+    >>> len(found.rows)
+    2
+    """
     spec = vehicle.model.spec(name)
     rows = []
     for value in values:
@@ -274,7 +335,35 @@ class StabilityMap:
 
 
 def stability_map(vehicle, name, values, speeds, *, progress=None) -> StabilityMap:
-    """Least damping ratio over a grid of one parameter's values and speeds."""
+    """The least damping ratio over a grid of one parameter's values and speeds: where the
+    vehicle is close to losing stability, not only where it does.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle at its other values.
+    name : str
+        The parameter.
+    values : sequence of float
+        Its values, in its unit.
+    speeds : sequence of float
+        The speeds [m/s].
+    progress : callable, optional
+        Called as values are done.
+
+    Returns
+    -------
+    StabilityMap
+        ``.least_damping`` (values x speeds).
+
+    Examples
+    --------
+    >>> import railsym
+    >>> grid = railsym.stability_map(railsym.load("wheelset_restrained"), "conicity",
+    ...                              [0.1, 0.2], [20.0, 40.0])
+    >>> grid.least_damping.shape
+    (2, 2)
+    """
     spec = vehicle.model.spec(name)
     if len(values) < 2:
         raise ParameterError(

@@ -369,8 +369,8 @@ def check_range(speed_range):
 def critical_speed(
     vehicle, *, speed_range=SPEED_RANGE, step=20 * KMH, damping_threshold=None, kinds=True
 ) -> CriticalSpeed:
-    """Stable and unstable speed intervals in `speed_range` (low, high) [m/s] and the
-    crossings between them; the linear critical speed is the first onset.
+    """Stable and unstable speed intervals in `speed_range` and the crossings between them;
+    the linear critical speed is the first onset.
 
     The growth rate (largest real part beyond rounding; eigenvalues only, of the blocks
     that depend on speed) is sampled on a grid of `step`, plus a sample wherever a parabola
@@ -382,9 +382,39 @@ def critical_speed(
     at least `step` wide, where the growth rate is well described by such a parabola, or
     where the modes handing over move linearly enough; a narrower window with sharper
     curvature can be missed (pass a smaller step to look closer). Checked against a 1 km/h
-    scan on 100 random coaches (tests/test_derivatives.py). With `kinds`,
-    the first crossing of a car-body mode (primary hunting) and of a running-gear mode
-    (secondary) are found too.
+    scan on 100 random coaches (tests/test_derivatives.py).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    speed_range : tuple of float
+        (low, high) [m/s]; default 5-400 km/h.
+    step : float
+        The sampling grid [m/s] (the guarantee above).
+    damping_threshold : float, optional
+        Also report the intervals where the least lateral damping ratio is below it.
+    kinds : bool
+        Also find the first crossing of a car-body mode (primary hunting) and of a
+        running-gear mode (secondary).
+
+    Returns
+    -------
+    CriticalSpeed
+        ``.critical_speed`` [m/s] (None if stable throughout), ``.status`` in words,
+        ``.intervals``, ``.crossings``, ``.undamped``.
+
+    Raises
+    ------
+    railsym.AnalysisError
+        A coordinate that nothing restrains.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> verdict = railsym.critical_speed(railsym.load("wheelset_restrained"), speed_range=(1, 200))
+    >>> round(verdict.critical_speed / railsym.KMH, 1)
+    395.9
     """
     check_range(speed_range)
     low, high = (float(v) for v in speed_range)

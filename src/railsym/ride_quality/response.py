@@ -373,7 +373,33 @@ class RideAgainstSpeed:
 
 
 def ride_against_speed(vehicle, speeds, track, **options) -> RideAgainstSpeed:
-    """`ride` at each speed [m/s]; the unstable ones are kept as refusals, not dropped."""
+    """`ride` at each speed; the unstable speeds are kept as refusals, not dropped, so that
+    a curve of Wz against speed shows where it stops.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    speeds : sequence of float
+        The speeds [m/s].
+    track : str, path or TrackSpectrum
+        As for `ride`.
+    **options
+        Passed on to `ride` (points, band, count, floor_height).
+
+    Returns
+    -------
+    RideAgainstSpeed
+        One RideResult a stable speed, and the refused speeds with their reasons.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> curve = railsym.ride_against_speed(railsym.load("icf37"), [20.0, 30.0], "fra-4",
+    ...                                    count=100)
+    >>> len(curve.results)
+    2
+    """
     results, unstable = [], []
     for speed in speeds:
         try:
@@ -417,9 +443,46 @@ def ride(
     count=DEFAULT_FREQUENCIES,
     floor_height=None,
 ) -> RideResult:
-    """Ride at `speed` [m/s] on `track` (a bundled spectrum name, e.g. 'fra-4', a CSV
-    file or a TrackSpectrum): acceleration PSDs, rms, ISO 2631-1 weighted rms and
-    Sperling's Wz at each floor point (default: centre and over the bogies)."""
+    """Ride at `speed` on `track`: acceleration PSDs, rms, ISO 2631-1 weighted rms and
+    Sperling's Wz at each floor point, from the frequency response to random track
+    irregularities.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    speed : float
+        The speed [m/s].
+    track : str, path or TrackSpectrum
+        A bundled spectrum ('fra-1' ... 'fra-6', 'erri-low', 'erri-high') or a CSV file.
+    points : dict, optional
+        Floor points by name, ``{"seat": (x, y, z)}`` [m]; default the car body's centre
+        and over each bogie.
+    band : tuple of float
+        The frequency band [Hz].
+    count : int
+        Frequencies in the band.
+    floor_height : float, optional
+        The height of the default points [m] (default: the car body's c.g.).
+
+    Returns
+    -------
+    RideResult
+        ``.psd``, ``.rms``, ``.iso``, ``.sperling`` (points x directions: vertical,
+        lateral), ``.points``.
+
+    Raises
+    ------
+    railsym.UnstableError
+        The vehicle is unstable at `speed` (no steady response), naming the mode.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> result = railsym.ride(railsym.load("icf37"), 80 / 3.6, "fra-4", count=200)
+    >>> [point.name for point in result.points], result.sperling.shape
+    (['centre', 'over front bogie', 'over rear bogie'], (3, 2))
+    """
     if not speed > 0:
         raise InputError(f"speed must be > 0, got {speed / KMH:g} km/h")
     track = spectrum(track)

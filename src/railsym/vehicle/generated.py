@@ -38,6 +38,19 @@ def generated_dir() -> Path:
 
 
 def available_models():
+    """The models `make generate` wrote, by name: what `load` and `load_model` accept.
+
+    Returns
+    -------
+    list of str
+        The names, sorted.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> "icf37" in railsym.available_models()
+    True
+    """
     folder = generated_dir()
     return sorted(p.stem for p in folder.glob("*.json"))
 
@@ -147,7 +160,30 @@ class Wheel:
 
 
 class GeneratedModel:
-    """A generated linear model: metadata, parameter handling and matrix assembly."""
+    """A generated linear model without a parameter set: its metadata (coordinates,
+    parameters with units and sources, bodies), parameter handling and matrix assembly.
+
+    Parameters
+    ----------
+    name : str
+        The model's name in ``generated/``.
+    backend : {"auto", "c", "numpy"}
+        The matrix assembly.
+    check : bool
+        Refuse generated code older than its sources (the runtime never runs stale code).
+
+    Raises
+    ------
+    railsym.InputError
+        An unknown model (the message lists the known ones).
+
+    Examples
+    --------
+    >>> import railsym
+    >>> model = railsym.load_model("wheelset_free")
+    >>> model.name, len(model.coordinates)
+    ('wheelset_free', 2)
+    """
 
     def __init__(self, name: str, *, backend: str = "auto", check: bool = True):
         folder = generated_dir()
@@ -416,7 +452,32 @@ _CACHE = {}
 
 
 def load_model(name: str, *, backend: str = "auto") -> GeneratedModel:
-    """Load a generated model by name (cached per backend)."""
+    """A generated model by name, cached per backend, for work on raw parameter vectors
+    (``railsym.load`` gives the Vehicle the analyses take).
+
+    Parameters
+    ----------
+    name : str
+        The model (``railsym.available_models()``).
+    backend : {"auto", "c", "numpy"}
+        The matrix assembly: compiled C where a compiler is found, else NumPy.
+
+    Returns
+    -------
+    GeneratedModel
+        The model, the same object on a second call.
+
+    Raises
+    ------
+    railsym.InputError
+        An unknown model.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> railsym.load_model("wheelset_free") is railsym.load_model("wheelset_free")
+    True
+    """
     key = (name, backend, str(generated_dir()))
     if key not in _CACHE:
         _CACHE[key] = GeneratedModel(name, backend=backend)

@@ -44,7 +44,29 @@ class Block:
 
 
 class Vehicle:
-    """A generated model (`model`) at one parameter set (`params`)."""
+    """A generated model at one parameter set, built once: it keeps the matrices' speed
+    structure and its recent spectra, so that the analyses asking it share their
+    eigen-solves.
+
+    Its methods: ``matrices(V)`` (M, C, K), ``state_matrix(V)``, ``state_space(V)``,
+    ``spectrum(V)``, ``with_values({...})`` and ``scaled({...})`` (another vehicle),
+    ``geometry()``, ``attachments()`` and ``preloads()``.
+
+    Parameters
+    ----------
+    model : GeneratedModel
+        The generated model (``railsym.load_model``).
+    params : ParameterSet, optional
+        Its values; None takes the model's default set.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.load("wheelset_restrained")  # the usual way to make one
+    >>> M, C, K = wheelset.matrices(30.0)  # speeds in m/s
+    >>> M.shape, wheelset.with_values({"conicity": 0.3}).params.values["conicity"].value
+    ((2, 2), 0.3)
+    """
 
     def __init__(self, model: GeneratedModel, params=None):
         self.model = model
@@ -331,10 +353,64 @@ def _solve_mass(M, rhs):
 
 
 def load(name, params=None, *, overrides=None, scale=None, backend="auto") -> Vehicle:
-    """A vehicle of a generated model (see Vehicle.load)."""
+    """A vehicle of a generated model: the one object every analysis asks.
+
+    Parameters
+    ----------
+    name : str
+        A generated model (``railsym.available_models()``).
+    params : str or path, optional
+        A TOML parameter file or a bundled set's name; None takes the model's default set.
+    overrides : dict or list of str, optional
+        Values to set, ``{"conicity": 0.2}`` or ``["conicity=0.2"]`` (units allowed).
+    scale : dict or list of str, optional
+        Factors by name pattern, ``["primary_*=-25%"]``, applied after `overrides`.
+    backend : {"auto", "c", "numpy"}
+        The matrix assembly: compiled C where a compiler is found, else NumPy.
+
+    Returns
+    -------
+    Vehicle
+        The model at that parameter set, built once.
+
+    Raises
+    ------
+    railsym.InputError
+        An unknown model, set, parameter name or value, naming it.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.load("wheelset_restrained", overrides={"conicity": 0.2})
+    >>> wheelset.coordinates
+    ('wheelset.y', 'wheelset.yaw')
+    """
     return Vehicle.load(name, params, overrides=overrides, scale=scale, backend=backend)
 
 
 def state_space(vehicle, speed, *, library="scipy"):
-    """The vehicle with its track inputs as a linear system (see Vehicle.state_space)."""
+    """The vehicle with its track inputs as a linear system, for control design and
+    frequency responses outside railsym.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    speed : float
+        The speed [m/s].
+    library : {"scipy", "control"}
+        ``scipy.signal.StateSpace`` or a python-control ``StateSpace``.
+
+    Returns
+    -------
+    StateSpace
+        x' = A x + B u, y = C x + D u with the track irregularities as inputs u.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> system = railsym.state_space(railsym.load("wheelset_restrained"), 30.0)
+    >>> system.A.shape
+    (4, 4)
+    """
     return vehicle.state_space(speed, library=library)
