@@ -70,7 +70,25 @@ def _arc(x, name):
 
 @cache
 def s1002(step_mm=0.02) -> Profile:
-    """S1002 from its formulas, sampled every step_mm with the section ends included."""
+    """S1002 from its formulas (EN 13715), sampled every `step_mm` with the section ends
+    included, so that no point file's rounding enters the contact.
+
+    Parameters
+    ----------
+    step_mm : float
+        The sampling step [mm].
+
+    Returns
+    -------
+    Profile
+        The wheel.
+
+    Examples
+    --------
+    >>> from railsym.contact import s1002
+    >>> s1002().name
+    'S1002'
+    """
     count = int(round((S1002_RANGE[1] - S1002_RANGE[0]) / step_mm))
     y = np.union1d(np.linspace(*S1002_RANGE, count + 1), _BOUNDS)
     y = y[np.r_[True, np.diff(y) > step_mm / 10]]
@@ -85,8 +103,29 @@ def s1002(step_mm=0.02) -> Profile:
 
 
 def cone(slope, *, back_face_mm=-70.0, field_end_mm=65.0) -> Profile:
-    """A conical wheel without flange: radius r0 - slope * y, from the back face to the
-    field side (the Klingel/textbook wheel for checks)."""
+    """A conical wheel without flange, radius r0 - slope * y from the back face to the
+    field side: the Klingel and textbook wheel that checks the rest.
+
+    Parameters
+    ----------
+    slope : float
+        The cone's slope (1:20 is 0.05).
+    back_face_mm : float
+        The inner face, laterally [mm].
+    field_end_mm : float
+        Where the tread ends on the field side [mm].
+
+    Returns
+    -------
+    Profile
+        The wheel.
+
+    Examples
+    --------
+    >>> from railsym.contact import cone
+    >>> cone(0.05).kind
+    'wheel'
+    """
     slope = float(slope)
     if not (np.isfinite(slope) and 0.0 < slope <= 0.5):
         raise ProfileError(
@@ -109,8 +148,20 @@ def _data(name) -> Path:
 
 @cache
 def rail_60e1() -> Profile:
-    """60E1 (UIC60): no analytic definition is public; the Manchester contact benchmark's
-    point file, canted 1:40 (its stated set-up), origin at the highest point."""
+    """60E1 (UIC60): no analytic definition is public, so this is the Manchester contact
+    benchmark's point file, canted 1:40 (its stated set-up), origin at the highest point.
+
+    Returns
+    -------
+    Profile
+        The rail, with its source.
+
+    Examples
+    --------
+    >>> from railsym.contact import rail_60e1
+    >>> rail_60e1().inclination
+    0.025
+    """
     profile = read_simpack(_data("MBench_UIC60_v3.prr"), name="60E1", inclination="1:40")
     return profile.replace(
         source="60E1 (UIC60, EN 13674-1), Manchester contact benchmark file "
@@ -132,6 +183,29 @@ _EN15302_SOURCE = (
 
 @cache
 def en15302_wheel(letter) -> Profile:
+    """An EN 15302 Annex D reference wheel, for the standard's Annex E cases.
+
+    Parameters
+    ----------
+    letter : {"A", "B", "H", "I"}
+        Which one.
+
+    Returns
+    -------
+    Profile
+        The wheel, with its source.
+
+    Raises
+    ------
+    railsym.contact.ProfileError
+        Another letter.
+
+    Examples
+    --------
+    >>> from railsym.contact import en15302_wheel
+    >>> en15302_wheel("b").name
+    'EN15302-B'
+    """
     letter = letter.upper()
     if letter not in _EN15302:
         raise ProfileError(f"EN 15302 reference wheels are A, B, H, I; not {letter!r}")
@@ -145,7 +219,19 @@ def en15302_rail() -> Profile:
     """EN 15302 rail A. Its points are canted 1:20: turned back by 1:20 the head is
     symmetric to 0.001 mm rms (and the Manchester 60E1, canted 1:40, matches it turned by
     a further 1:40 to 0.008 mm rms). Its gauge point (-32.5, -14) lies 14 mm below z = 0,
-    so z = 0 is the running-surface level the gauge is measured from (top_mm = 0)."""
+    so z = 0 is the running-surface level the gauge is measured from (top_mm = 0).
+
+    Returns
+    -------
+    Profile
+        The rail, with its source.
+
+    Examples
+    --------
+    >>> from railsym.contact import en15302_rail
+    >>> en15302_rail().inclination, en15302_rail().top_mm
+    (0.05, 0.0)
+    """
     y, z = np.loadtxt(_data("SUIC519A.dat")).T
     return make_profile(
         y,
@@ -159,6 +245,19 @@ def en15302_rail() -> Profile:
 
 
 def builtin_names() -> list[str]:
+    """The built-in profiles' names, as `load_profile` and the command line accept them.
+
+    Returns
+    -------
+    list of str
+        The names.
+
+    Examples
+    --------
+    >>> from railsym.contact import builtin_names
+    >>> builtin_names()[:3]
+    ['S1002', '60E1', 'UIC60']
+    """
     return ["S1002", "60E1", "UIC60", "cone-1:20", "cone-1:40", "EN15302-A", "EN15302-B",
             "EN15302-H", "EN15302-I", "EN15302-rail-A"]  # fmt: skip
 
@@ -189,10 +288,36 @@ def builtin(name) -> Profile:
 
 
 def load_profile(spec, *, kind=None, **options) -> Profile:
-    """A Profile from a built-in name, a Profile, or a file: .prw/.prr (SIMPACK), anything
-    else as CSV / two columns. `kind` ('wheel' or 'rail'): the role it is loaded for; a
-    profile of the other kind is refused, and a CSV file without a '# kind:' header is
-    read as this kind. Other options go to the reader (see profiles.read_csv)."""
+    """A Profile from a built-in name, a Profile or a file: what every `--wheel` and
+    `--rail` takes.
+
+    Parameters
+    ----------
+    spec : str, path or Profile
+        A built-in name (`builtin_names`), a .prw/.prr file (SIMPACK) or anything else as
+        CSV / two columns.
+    kind : {"wheel", "rail"}, optional
+        The role it is loaded for: a profile of the other kind is refused, and a CSV file
+        without a '# kind:' header is read as this kind.
+    **options
+        Passed to the reader (`read_csv`).
+
+    Returns
+    -------
+    Profile
+        The profile.
+
+    Raises
+    ------
+    railsym.contact.ProfileError
+        An unknown name, an unreadable file, a profile of the other kind.
+
+    Examples
+    --------
+    >>> from railsym.contact import load_profile
+    >>> load_profile("60E1", kind="rail").name
+    '60E1'
+    """
     if isinstance(spec, Profile):
         return _of_kind(spec, kind, f"profile '{spec.name}'")
     text = str(spec)

@@ -56,7 +56,31 @@ MIN_AMPLITUDE_MM = 1e-3
 
 @dataclasses.dataclass(frozen=True)
 class ConicityCurve:
-    """Equivalent conicity against amplitude by both methods of EN 15302."""
+    """Equivalent conicity against amplitude by both methods of EN 15302.
+
+    Parameters
+    ----------
+    amplitude_mm : ndarray
+        The amplitudes [mm].
+    klingel : ndarray
+        Annex B (Klingel) at each amplitude.
+    regression : ndarray
+        Annex C (regression).
+    wavelength_m : ndarray
+        Klingel's kinematic wavelength [m].
+    centre_mm : ndarray
+        The centre each oscillation runs about [mm] (0 for a symmetric pair).
+    equilibrium_mm : float
+        The kinematic equilibrium (`equilibrium_shift_mm`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from railsym.contact import conicity_of_delta_r
+    >>> y = np.linspace(-8, 8, 161)
+    >>> conicity_of_delta_r(y, 2 * 0.05 * y, [2.0]).klingel  # a cone of 1:20
+    array([0.05])
+    """
 
     amplitude_mm: np.ndarray
     klingel: np.ndarray  # Annex B
@@ -84,8 +108,36 @@ class ConicityCurve:
 
 
 def equivalent_conicity(table: ContactTable, amplitudes_mm=None) -> ConicityCurve:
-    """Equivalent conicity of the table's pair at the amplitudes (mm); by default every
-    0.1 mm from 0.1 mm to the largest amplitude the table reaches."""
+    """The equivalent conicity of the table's pair against amplitude by EN 15302's Annex B
+    (Klingel) and Annex C (regression).
+
+    Parameters
+    ----------
+    table : ContactTable
+        The pair's table.
+    amplitudes_mm : sequence of float, optional
+        The amplitudes [mm]; default every 0.1 mm from 0.1 mm to the largest amplitude the
+        table reaches.
+
+    Returns
+    -------
+    ConicityCurve
+        ``.klingel`` and ``.regression`` at ``.amplitude_mm``.
+
+    Raises
+    ------
+    railsym.contact.AmplitudeError
+        An amplitude beyond flange contact.
+
+    Examples
+    --------
+    >>> from railsym.contact import contact_table, track_setup
+    >>> table = contact_table("S1002", "60E1", track_setup("standard"))
+    >>> from railsym.contact import equivalent_conicity
+    >>> curve = equivalent_conicity(table, [1, 3])
+    >>> curve.klingel.round(4), curve.regression.round(4)
+    (array([0.3672, 0.1804]), array([0.4152, 0.1986]))
+    """
     nominal = as_table(table, "equivalent_conicity").nominal
     return _curve(
         table, amplitudes_mm, nominal.contact_half_distance_mm * nominal.rolling_radius_mm
@@ -93,9 +145,38 @@ def equivalent_conicity(table: ContactTable, amplitudes_mm=None) -> ConicityCurv
 
 
 def conicity_of_delta_r(shift_mm, delta_r_mm, amplitudes_mm=None, *, e_r0_mm2=np.nan):
-    """The same for a delta_r function given as values on a grid (measured, or another
-    program's): a shape-preserving cubic through them. e_r0_mm2, the product of contact
-    half-distance and rolling radius, only sets the wavelength reported."""
+    """The equivalent conicity of a Δr function given as values on a grid (measured, or
+    another program's): a shape-preserving cubic through them.
+
+    Parameters
+    ----------
+    shift_mm : array_like
+        The shifts [mm], increasing.
+    delta_r_mm : array_like
+        Δr at each shift [mm].
+    amplitudes_mm : sequence of float, optional
+        The amplitudes [mm]; default every 0.1 mm the grid allows.
+    e_r0_mm2 : float
+        Contact half-distance times rolling radius [mm²]; it sets only the wavelength.
+
+    Returns
+    -------
+    ConicityCurve
+        Both methods at the amplitudes.
+
+    Raises
+    ------
+    railsym.contact.AmplitudeError
+        An amplitude beyond the grid.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from railsym.contact import conicity_of_delta_r
+    >>> y = np.linspace(-8, 8, 161)
+    >>> conicity_of_delta_r(y, 2 * 0.05 * y, [2.0]).regression
+    array([0.05])
+    """
     y = np.asarray(shift_mm, dtype=float)
     delta_r = np.asarray(delta_r_mm, dtype=float)
     if y.ndim != 1 or y.shape != delta_r.shape or y.size < 4 or np.any(np.diff(y) <= 0):
@@ -178,9 +259,30 @@ def _check_equilibrium(top):
 
 
 def equilibrium_shift_mm(table: ContactTable) -> float:
-    """The wheelset's kinematic equilibrium [mm]: the shift where delta_r = 0, rising
-    through it, where S is least, about which small oscillations run; 0 for a pair that is
-    its own mirror image (delta_r exactly 0 at y = 0, by the symmetry of the geometry)."""
+    """The wheelset's kinematic equilibrium: the shift where Δr = 0, rising through it,
+    about which small oscillations run.
+
+    0 for a pair that is its own mirror image (Δr exactly 0 at y = 0, by the symmetry of
+    the geometry).
+
+    Parameters
+    ----------
+    table : ContactTable
+        The pair's table.
+
+    Returns
+    -------
+    float
+        The shift [mm].
+
+    Examples
+    --------
+    >>> from railsym.contact import contact_table, track_setup
+    >>> table = contact_table("S1002", "60E1", track_setup("standard"))
+    >>> from railsym.contact import equilibrium_shift_mm
+    >>> equilibrium_shift_mm(table)
+    0.0
+    """
     key = "equilibrium"
     if key not in as_table(table, "equilibrium_shift_mm")._cache:
         y, delta_r = table.shift_mm, table["delta_r_mm"]
@@ -211,9 +313,27 @@ def _balance(integral, a, amplitude):
 
 
 def max_amplitude_mm(table: ContactTable) -> float:
-    """The largest amplitude whose oscillation stays inside the table: the oscillation
-    that turns at one end of the table, S(a) = S(b) with a or b that end, whichever is
-    the smaller (S falls to its least value at the centre and rises to both ends)."""
+    """The largest amplitude whose oscillation stays inside the table: the oscillation that
+    turns at one end of the table, whichever end is nearer.
+
+    Parameters
+    ----------
+    table : ContactTable
+        The pair's table.
+
+    Returns
+    -------
+    float
+        The amplitude [mm].
+
+    Examples
+    --------
+    >>> from railsym.contact import contact_table, track_setup
+    >>> table = contact_table("S1002", "60E1", track_setup("standard"))
+    >>> from railsym.contact import max_amplitude_mm
+    >>> round(max_amplitude_mm(table), 2)
+    6.7
+    """
     key = "max amplitude"
     if key not in as_table(table, "max_amplitude_mm")._cache:
         integral, y = _integral(table), table.shift_mm

@@ -72,12 +72,47 @@ def contact_table(
     roll=False,
     two_point_gap_mm=TWO_POINT_GAP_MM,
 ) -> ContactTable:
-    """Contact table of a wheel and rail pair on a track. wheel and rail: a Profile, a
-        built-in name or a file path, or a (left, right) pair of these (a file without a
-        '# kind:' header is read as what its argument says). The shift grid runs
-        from flange contact to flange contact (up to where the contact angle reaches its
-        largest value, the flange flank) unless max_shift_mm is given. track: a Track
-    (track_setup), or a gauge name or value in mm for track_setup's other defaults."""
+    """The contact table of a wheel and rail pair on a track: per lateral shift of the
+    level wheelset, Δr, roll angle, contact angles, rolling radii and contact points
+    (EN 15302's set-up), from which every contact value railsym uses is read.
+
+    Parameters
+    ----------
+    wheel, rail : str, path, Profile or (left, right) pair of these
+        Built-in names, files or Profiles (a file without a '# kind:' header is read as
+        what its argument says).
+    track : Track, str or float, optional
+        A Track (`track_setup`), or a gauge name or value in mm for `track_setup`'s other
+        defaults; None is standard gauge.
+    step_mm : float
+        The shift grid [mm].
+    max_shift_mm : float, optional
+        The grid's end; default from flange contact to flange contact (up to where the
+        contact angle reaches its largest value, the flange flank).
+    roll : bool
+        Let the wheelset roll to keep both wheels on their rails (else it stays level).
+    two_point_gap_mm : float
+        The gap below which a second contact point is flagged [mm].
+
+    Returns
+    -------
+    ContactTable
+        The table, with its jumps and flange contact.
+
+    Raises
+    ------
+    railsym.contact.ProfileError
+        A profile that cannot be read or used.
+    railsym.contact.SetupError
+        A set-up value off its domain, or a wheel that cannot touch its rail.
+
+    Examples
+    --------
+    >>> from railsym.contact import contact_table, track_setup
+    >>> table = contact_table("S1002", "60E1", track_setup("standard"))
+    >>> round(table.nominal.conicity, 4), float(table.shift_mm[-1])
+    (0.107, 6.7)
+    """
     track = as_track(track)
     _check_option("step_mm", step_mm, 0.001, 0.5)
     _check_option("two_point_gap_mm", two_point_gap_mm, 0.0, 5.0)

@@ -78,7 +78,35 @@ EN13715_BACK_FACE_MM = -70.0
 
 @dataclasses.dataclass(frozen=True, eq=False, kw_only=True)
 class Profile:
-    """A validated profile in the convention of the module docstring (use make_profile)."""
+    """A validated profile in the convention of the module's docstring (make one with
+    `make_profile` or `load_profile`, which check the points).
+
+    Parameters
+    ----------
+    y, z : ndarray
+        The points, lateral and vertical [mm].
+    kind : {"wheel", "rail"}
+        Its role.
+    name : str
+        Its name in outputs.
+    source : str
+        Where its points come from.
+    back_face_mm : float, optional
+        A wheel's inner face, laterally [mm].
+    inclination : float
+        A rail's cant already in its points (a tangent).
+    top_mm : float, optional
+        A rail's running-surface level [mm] (default: its highest point).
+    side : {"left", "right"}, optional
+        Which wheel or rail was measured (informative).
+
+    Examples
+    --------
+    >>> from railsym.contact import load_profile
+    >>> wheel = load_profile("S1002")
+    >>> wheel.kind, wheel.back_face_mm
+    ('wheel', -70.0)
+    """
 
     y: np.ndarray
     z: np.ndarray
@@ -172,7 +200,46 @@ def make_profile(
     top_mm=None,
     side=None,
 ) -> Profile:
-    """A Profile from points in mm, checked (see check_points) and put in lateral order."""
+    """A Profile from points in mm, checked and put in lateral order, so that a bad point
+    is refused where it is given rather than inside a contact search.
+
+    Parameters
+    ----------
+    y, z : array_like
+        The points [mm], in the module docstring's orientation.
+    kind : {"wheel", "rail"}
+        Its role.
+    name : str
+        Its name in outputs.
+    source : str
+        Where the points come from.
+    back_face_mm : float, optional
+        A wheel's inner face [mm].
+    inclination : float
+        A rail's cant already in its points (a tangent).
+    top_mm : float, optional
+        A rail's running-surface level [mm].
+    side : {"left", "right"}, optional
+        Which one was measured.
+
+    Returns
+    -------
+    Profile
+        The profile.
+
+    Raises
+    ------
+    railsym.contact.ProfileError
+        Too few or too many points, repeated or unsorted points, a loop, NaN.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from railsym.contact import make_profile
+    >>> y = np.linspace(-20, 20, 41)
+    >>> make_profile(y, y**2 / 400, kind="rail", name="crown").kind
+    'rail'
+    """
     if kind not in KINDS:
         raise ProfileError(f"profile '{name}': kind must be 'wheel' or 'rail', got {kind!r}")
     _check_own_settings(kind, name, back_face_mm, top_mm)
@@ -352,7 +419,38 @@ def _header_key(text):
 
 
 def read_csv(path, **options) -> Profile:
-    """A profile from a CSV or plain two-column file (format in the module docstring)."""
+    r"""A profile from a CSV or plain two-column file (its format in the module's
+    docstring): how a measured profile comes in.
+
+    Parameters
+    ----------
+    path : str or path
+        The file.
+    **options
+        Settings the file's '# key: value' lines may also state (kind, lateral, vertical,
+        back_face_mm, inclination, top_of_rail_mm, name, source); keywords win, but a
+        header stating another kind is refused.
+
+    Returns
+    -------
+    Profile
+        The profile.
+
+    Raises
+    ------
+    railsym.contact.ProfileError
+        An unreadable file or bad points, naming the file and line.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from railsym.contact import read_csv
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "crown.csv"
+    >>> points = "".join(f"{y},{y * y / 400}\n" for y in range(-20, 21))
+    >>> _ = path.write_text("# kind: rail\n" + points)
+    >>> read_csv(path).name
+    'crown'
+    """
     path = Path(path)
     text = _read_text(path)
     header, rows = {}, []
@@ -479,7 +577,40 @@ _SIMPACK_KEY = re.compile(r"^\s*([a-z.]+)\s*=\s*([^!]*)", re.IGNORECASE)
 
 
 def read_simpack(path, *, name=None, back_face_mm=None, inclination=0.0) -> Profile:
-    """A profile from a SIMPACK .prw (wheel) or .prr (rail) file."""
+    r"""A profile from a SIMPACK .prw (wheel) or .prr (rail) file, with its header's mirror,
+    inversion, shift and unit settings applied.
+
+    Parameters
+    ----------
+    path : str or path
+        The file.
+    name : str, optional
+        Its name in outputs (default the file's stem).
+    back_face_mm : float, optional
+        A wheel's inner face [mm].
+    inclination : float
+        A rail's cant already in its points (a tangent).
+
+    Returns
+    -------
+    Profile
+        The profile.
+
+    Raises
+    ------
+    railsym.contact.ProfileError
+        An unreadable file or bad points.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from railsym.contact import read_simpack
+    >>> points = "".join(f"{y} {-y * y / 400}\n" for y in range(-20, 21))
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "crown.prr"
+    >>> _ = path.write_text("header.begin\nheader.end\npoint.begin\n" + points + "point.end\n")
+    >>> read_simpack(path).kind
+    'rail'
+    """
     path = Path(path)
     keys, points = _simpack_sections(_read_text(path), path)
     kind = {"1": "wheel", "0": "rail"}.get(keys.get("type", "").strip())

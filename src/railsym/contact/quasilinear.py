@@ -55,10 +55,40 @@ PARAMETERS = (
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class LinearContact:
-    """The linear model's contact quantities from a contact table, SI units, with where
-    they came from: `origin` the profile pair and track in words, `amplitude_mm` and
-    `method` ('klingel', 'regression' or 'nominal'), and `equilibrium_mm`, the shift the
-    wheelset runs about (conicity.equilibrium_shift_mm: 0 unless the wheels differ)."""
+    """The linear model's contact values from a contact table, SI units, with where they
+    came from.
+
+    Parameters
+    ----------
+    conicity : float
+        The equivalent conicity.
+    contact_angle_tangent : float
+        The tangent of the contact angle at the centred position.
+    contact_angle_slope_per_m : float
+        The slope of the contact-angle difference [1/m].
+    rail_curvature_depth_m : float
+        The depth of the rail head's centre of curvature below the contact [m].
+    rolling_radius_m : float
+        The rolling radius [m].
+    contact_half_distance_m : float
+        Half the distance between the contacts [m].
+    amplitude_mm : float
+        The amplitude the conicity was taken at [mm].
+    method : {"klingel", "regression", "nominal"}
+        How.
+    origin : str
+        The profile pair and track in words.
+    equilibrium_mm : float
+        The shift the wheelset runs about (0 unless the wheels differ).
+
+    Examples
+    --------
+    >>> from railsym.contact import contact_table, track_setup
+    >>> table = contact_table("S1002", "60E1", track_setup("standard"))
+    >>> from railsym.contact import linear_contact
+    >>> linear_contact(table).origin
+    'wheel S1002 on rail 60E1, gauge 1435 mm, flange-back 1360 mm, rails 1:40'
+    """
 
     conicity: float
     contact_angle_tangent: float
@@ -154,8 +184,37 @@ class LinearContact:
 
 
 def linear_contact(table: ContactTable, *, amplitude_mm=3.0, method="klingel"):
-    """The LinearContact of a table at an amplitude [mm] (0: the exact linearisation at
-    y = 0; then `method` is not used) by `method` 'klingel' or 'regression'."""
+    """The linear model's contact values from a contact table at an amplitude: conicity,
+    rolling radius, contact half-distance and the gravitational-stiffness terms.
+
+    Parameters
+    ----------
+    table : ContactTable
+        The profile pair's table (`contact_table`).
+    amplitude_mm : float
+        The amplitude [mm]; 0 takes the exact linearisation at y = 0 (`method` unused).
+    method : {"klingel", "regression"}
+        EN 15302 Annex B or Annex C.
+
+    Returns
+    -------
+    LinearContact
+        The values in SI units, with their origin in words.
+
+    Raises
+    ------
+    railsym.contact.AmplitudeError
+        An amplitude beyond flange contact.
+
+    Examples
+    --------
+    >>> from railsym.contact import contact_table, track_setup
+    >>> table = contact_table("S1002", "60E1", track_setup("standard"))
+    >>> from railsym.contact import linear_contact
+    >>> contact = linear_contact(table, amplitude_mm=3.0)
+    >>> round(contact.conicity, 4), contact.method
+    (0.1804, 'klingel')
+    """
     if method not in METHODS:
         raise AmplitudeError(f"conicity method {method!r}: expected 'klingel' or 'regression'")
     if as_table(table, "linear_contact").setup.get("roll"):
@@ -268,9 +327,32 @@ def _pair(names):
 
 
 def with_contact(vehicle, contact: LinearContact):
-    """The vehicle with its contact quantities from `contact`, each with its source. A
-    model without the profile terms (no vertical or roll freedom at its wheels) takes the
-    conicity, rolling radius and contact half-distance only, and says so in a warning."""
+    """The vehicle with its contact values from `contact`, each with its source.
+
+    A model without the profile terms (no vertical or roll freedom at its wheels) takes
+    the conicity, rolling radius and contact half-distance only, and says so in a warning.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    contact : LinearContact
+        From `linear_contact`.
+
+    Returns
+    -------
+    Vehicle
+        A new vehicle; `vehicle` is unchanged.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> from railsym.contact import contact_table, track_setup
+    >>> table = contact_table("S1002", "60E1", track_setup("standard"))
+    >>> coach = railsym.with_contact(railsym.load("icf37"), railsym.linear_contact(table))
+    >>> round(coach.params.values["conicity"].value, 4)
+    0.1804
+    """
     from ..vehicle.parameters import check_value
     from ..vehicle.vehicle import Vehicle
 
@@ -316,18 +398,74 @@ def _check_vehicle(vehicle, function):
 def on_profiles(
     vehicle, wheel, rail, track=None, *, amplitude_mm=3.0, method="klingel", step_mm=0.05
 ):
-    """The vehicle on a wheel and rail profile pair (built-in names, files or Profiles)
-    and a Track: contact table (kept for the session: see cached_table), quasi-linear
-    contact at the amplitude, vehicle."""
+    """The vehicle on a wheel and rail profile pair: the contact table (kept for the
+    session: see `cached_table`), its quasi-linear contact at the amplitude, and the
+    vehicle with it, in one step.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle.
+    wheel, rail : str, path or Profile
+        Built-in names, files or Profiles.
+    track : Track, str or float, optional
+        A Track, a gauge name or a gauge in mm (`track_setup`'s other defaults).
+    amplitude_mm : float
+        The amplitude the conicity is taken at [mm]; 0 the exact slopes at y = 0.
+    method : {"klingel", "regression"}
+        EN 15302 Annex B or Annex C.
+    step_mm : float
+        The table's shift grid [mm].
+
+    Returns
+    -------
+    Vehicle
+        The vehicle with the contact's values, each with its source.
+
+    Raises
+    ------
+    railsym.InputError
+        An unknown profile, a set-up off its domain, an amplitude beyond flange contact.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> coach = railsym.on_profiles(railsym.load("icf37"), "S1002", "60E1",
+    ...                             railsym.track_setup("indian-broad"))
+    >>> round(coach.params.values["conicity"].value, 4)
+    0.1648
+    """
     _check_vehicle(vehicle, "on_profiles")
     table = cached_table(wheel, rail, track, step_mm=step_mm)
     return with_contact(vehicle, linear_contact(table, amplitude_mm=amplitude_mm, method=method))
 
 
 def cached_table(wheel, rail, track=None, *, step_mm=0.05):
-    """contact_table of built-in names or files, kept for the session (the last 16): a
-    study over a pair's amplitudes or a vehicle's parameters builds its table once. A
-    file is known by its path, size and modification time; Profiles are not kept."""
+    """`contact_table` of built-in names or files, kept for the session (the last 16), so
+    that a study over a pair's amplitudes or a vehicle's parameters builds its table once.
+
+    A file is known by its path, size and modification time; Profiles are not kept.
+
+    Parameters
+    ----------
+    wheel, rail : str or path
+        Built-in names or files.
+    track : Track, str or float, optional
+        As for `contact_table`.
+    step_mm : float
+        The shift grid [mm].
+
+    Returns
+    -------
+    ContactTable
+        The same object for the same inputs.
+
+    Examples
+    --------
+    >>> from railsym.contact import cached_table
+    >>> cached_table("S1002", "60E1", "standard") is cached_table("S1002", "60E1", "standard")
+    True
+    """
     from .geometry import contact_table
     from .track import as_track
 

@@ -31,7 +31,27 @@ from .errors import SetupError
 
 @dataclasses.dataclass(frozen=True)
 class Jump:
-    """A contact-point jump of one wheel between two grid rows."""
+    """A contact-point jump of one wheel between two grid rows: where the linear and the
+    smooth answers stop holding.
+
+    Parameters
+    ----------
+    side : {"left", "right"}
+        The wheel.
+    shift_mm : tuple of float
+        The two rows' shifts [mm].
+    wheel_mm, rail_mm : tuple of float
+        The contact point on the wheel and on the rail at each row [mm].
+    delta_r_mm : tuple of float
+        Δr at each row [mm].
+
+    Examples
+    --------
+    >>> from railsym.contact import contact_table, track_setup
+    >>> table = contact_table("S1002", "60E1", track_setup("standard"))
+    >>> table.jumps[0].side, table.jumps[0].shift_mm
+    ('right', (-6.65, -6.6))
+    """
 
     side: str
     shift_mm: tuple[float, float]
@@ -42,13 +62,45 @@ class Jump:
 
 @dataclasses.dataclass(frozen=True, kw_only=True)
 class NominalContact:
-    """The contact at one shift, the centred position y = 0 (ContactTable.nominal) unless
-    said otherwise (contact_at), for the linear model. conicity is half
-    the slope of delta_r: for a cone of slope lambda on any rail exactly lambda with
-    roll=False (the cone slope of the linear model's wheel, whose own geometry adds the
-    roll coupling); with roll=True lambda (1 + R dphi/dy) to first order on a crown of
-    radius R, lambda on a knife edge. The slopes are exact derivatives with respect to y;
-    curvatures are positive where the surface is convex (1/mm)."""
+    """The contact at one shift, the centred position y = 0 (``ContactTable.nominal``)
+    unless said otherwise (``contact_at``), for the linear model.
+
+    The conicity is half the slope of Δr: for a cone of slope λ on any rail exactly λ
+    with ``roll=False`` (the cone slope of the linear model's wheel, whose own geometry
+    adds the roll coupling); with ``roll=True`` λ (1 + R dφ/dy) to first order on a crown
+    of radius R, λ on a knife edge. The slopes are exact derivatives with respect to y;
+    curvatures are positive where the surface is convex (1/mm).
+
+    Parameters
+    ----------
+    conicity : float
+        Half the slope of Δr.
+    delta_r_mm : float
+        Δr [mm].
+    roll_slope_per_mm : float
+        The wheelset roll angle's slope [rad/mm].
+    contact_angle_slope_per_mm : float
+        The contact-angle difference's slope [rad/mm].
+    delta_tan_slope_per_mm : float
+        The slope of the contact angles' tangents' difference [1/mm].
+    contact_angle_left_rad, contact_angle_right_rad : float
+        Each wheel's contact angle.
+    rolling_radius_left_mm, rolling_radius_right_mm : float
+        Each wheel's rolling radius.
+    contact_half_distance_mm : float
+        Half the lateral distance between the contact points.
+    wheel_curvature_left_per_mm, wheel_curvature_right_per_mm : float
+        Each wheel's profile curvature at its contact.
+    rail_curvature_left_per_mm, rail_curvature_right_per_mm : float
+        Each rail's head curvature at its contact.
+
+    Examples
+    --------
+    >>> from railsym.contact import contact_table, track_setup
+    >>> table = contact_table("S1002", "60E1", track_setup("standard"))
+    >>> round(table.nominal.conicity, 4), round(table.nominal.rolling_radius_left_mm, 2)
+    (0.107, 459.91)
+    """
 
     conicity: float
     delta_r_mm: float
@@ -72,10 +124,35 @@ class NominalContact:
 
 @dataclasses.dataclass(frozen=True, eq=False, kw_only=True)
 class ContactTable:
-    """Contact quantities on the shift grid (see module docstring). interpolant(key) is a
-    piecewise cubic through the rows with the exact derivatives of the geometry at the
-    rows (where these are consistent with the neighbouring rows; shape-preserving ones
-    next to contact jumps and folds), so its .derivative() is exact for the interpolant."""
+    """Contact quantities on the shift grid (see the module's docstring).
+
+    ``interpolant(key)`` is a piecewise cubic through the rows with the exact
+    derivatives of the geometry at the rows (where these are consistent with the
+    neighbouring rows; shape-preserving ones next to contact jumps and folds), so its
+    ``.derivative()`` is exact for the interpolant.
+
+    Parameters
+    ----------
+    shift_mm : ndarray
+        The wheelset's lateral shifts at rail level [mm].
+    values : dict
+        Each quantity's values on the grid, by name.
+    slopes : dict
+        Their exact derivatives with respect to the shift.
+    jumps : tuple of Jump
+        The contact-point jumps between rows.
+    flange_contact_mm : tuple
+        Where each wheel reaches flange contact [mm].
+    setup : dict
+        The profiles and track, in words and values.
+
+    Examples
+    --------
+    >>> from railsym.contact import contact_table, track_setup
+    >>> table = contact_table("S1002", "60E1", track_setup("standard"))
+    >>> table.values["rolling_radius_left_mm"].shape == table.shift_mm.shape
+    True
+    """
 
     shift_mm: np.ndarray
     values: dict

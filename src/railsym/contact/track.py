@@ -31,8 +31,32 @@ GAUGE_HEIGHT_MM = 14.0
 
 @dataclasses.dataclass(frozen=True)
 class Track:
-    """A track and wheelset set-up, lengths in mm; inclination as the tangent of the rail
-    cant towards the track centre (1:40 is 0.025). Checked on creation."""
+    """A track and wheelset set-up, lengths in mm, checked on creation.
+
+    Parameters
+    ----------
+    gauge_mm : float
+        The track gauge.
+    flange_back_mm : float
+        The wheelset's flange-back distance.
+    inclination : float
+        The tangent of the rails' cant towards the track centre (1:40 is 0.025).
+    rolling_radius_left_mm, rolling_radius_right_mm : float
+        The wheels' nominal rolling radii.
+    gauge_height_mm : float
+        How far below the running surface the gauge is measured.
+
+    Raises
+    ------
+    railsym.contact.SetupError
+        A value off its physical domain.
+
+    Examples
+    --------
+    >>> from railsym.contact import Track
+    >>> Track(gauge_mm=1000.0, flange_back_mm=930.0).gauge_mm
+    1000.0
+    """
 
     gauge_mm: float = 1435.0
     flange_back_mm: float = 1360.0
@@ -91,9 +115,41 @@ def track_setup(
     rolling_radius_right_mm=None,
     gauge_height_mm=GAUGE_HEIGHT_MM,
 ) -> Track:
-    """A Track from a gauge name ('standard' 1435, 'indian-broad' 1676, 'metre' 1000) or
-    value in mm; the flange-back distance defaults to the nominal one of that gauge where
-    a source gives it (FLANGE_BACK), otherwise it must be given."""
+    """A Track from a gauge name or value, with the gauge's nominal flange-back distance
+    where a source gives it.
+
+    Parameters
+    ----------
+    gauge : str or float
+        'standard' (1435), 'indian-broad' (1676), 'metre' (1000) or a gauge in mm.
+    flange_back_mm : float, optional
+        The wheelset's flange-back distance [mm]; default the gauge's nominal one.
+    inclination : str or float
+        The rails' cant, '1:40' or a tangent (0.025).
+    rolling_radius_mm : float
+        The wheels' nominal rolling radius [mm] (the left one's where the right is given).
+    rolling_radius_right_mm : float, optional
+        The right wheel's [mm] (EN 15302 Annex E's cases with unlike wheels).
+    gauge_height_mm : float
+        How far below the running surface the gauge is measured [mm].
+
+    Returns
+    -------
+    Track
+        The set-up, checked.
+
+    Raises
+    ------
+    railsym.contact.SetupError
+        A value off its physical domain, or no nominal flange-back for that gauge.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> broad = railsym.track_setup("indian-broad")
+    >>> broad.gauge_mm, broad.flange_back_mm, broad.inclination
+    (1676.0, 1600.0, 0.025)
+    """
     gauge_mm = GAUGES.get(str(gauge).lower()) if isinstance(gauge, str) else gauge
     if gauge_mm is None:
         raise SetupError(
