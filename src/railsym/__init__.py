@@ -6,9 +6,12 @@ public names below are imported on first use, so that `railsym.contract` (which 
 generator shares) loads without NumPy.
 
     >>> import railsym
-    >>> coach = railsym.load("icf37")                 # a Vehicle: model + parameter set
-    >>> railsym.modes(coach, 80 / 3.6).unstable       # speeds in m/s; [] at 80 km/h
-    >>> railsym.critical_speed(coach).critical_speed
+    >>> coach = railsym.load("icf37")  # a Vehicle: model + parameter set
+    >>> railsym.modes(coach, 80 / 3.6).unstable  # speeds in m/s
+    []
+    >>> verdict = railsym.critical_speed(coach, speed_range=(5 / 3.6, 600 / 3.6))
+    >>> round(verdict.critical_speed / railsym.KMH, 1)
+    439.5
 
 The rooms, lowest first (each imports only those before it): the package root (contract,
 errors, units, files) < vehicle < linear, contact < ride_quality < nonlinear < hunting <

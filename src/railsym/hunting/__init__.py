@@ -7,7 +7,8 @@
     >>> nonlinear = railsym.NonlinearVehicle(wheelset, table=table, contact_smoothing=1e-4)
     >>> found = railsym.nonlinear_critical_speed(nonlinear, method="fold",
     ...                                          speed_range=(5 / 3.6, 600 / 3.6))
-    >>> found.as_dict()["nonlinear_critical_speed_km_h"]; print(found.text())
+    >>> found.as_dict()["nonlinear_critical_speed_km_h"]  # print(found.text()) says why
+    163.08
 
 The question "from what speed does it hunt?" has one answer type whichever method gives
 it (critical.py: NonlinearCriticalSpeed, its as_dict and text;

@@ -1,10 +1,11 @@
 """One question, one answer: the nonlinear critical speed of a NonlinearVehicle, by any of
 the four methods, as one result.
 
-    >>> import railsym
-    >>> found = railsym.nonlinear_critical_speed(nonlinear, method="fold",
-    ...                                          speed_range=(5 / 3.6, 600 / 3.6))
-    >>> found.speed, found.as_dict()["nonlinear_critical_speed_km_h"], print(found.text())
+    found = railsym.nonlinear_critical_speed(nonlinear, method="fold",
+                                             speed_range=(5 / 3.6, 600 / 3.6))
+    found.speed, found.as_dict()["nonlinear_critical_speed_km_h"], print(found.text())
+
+(run as a doctest in `nonlinear_critical_speed`'s docstring).
 
 Every method starts from the linear critical speed of the vehicle's linear model over the
 caller's speed range and the Hopf point beside it (hopf.start_point; a creep law with no
@@ -63,18 +64,52 @@ RAMP_RATE = 1.0 * KMH
 
 @dataclass(frozen=True, kw_only=True)
 class NonlinearCriticalSpeed:
-    """The answer of one method (module docstring). Speeds in m/s, lengths in m.
+    """The answer of one method (the module's docstring). Speeds in m/s, lengths in m.
 
-    `linear` is the linear CriticalSpeed of the vehicle's linear model over the caller's
-    speed range (`linear.speed_range`); `hopf` the Hopf point (None: no Jacobian at
-    rest); `kind` its kind from the branch with `kind_evidence` (None where no branch was
-    followed: `kind_evidence` says why); `lyapunov` its kind from the field (None without
-    a Hopf point); `speed` the nonlinear critical speed (None: not stated, `reason` says
-    why), `bound` an upper bound on it where a branch in doubt gives one; `partial`
-    whether the method's evidence is in doubt; `evidence` the method's own (a Branch, a
-    fold.Found, a RampResult or an ExcitationResult), `start` the kick run that showed a
-    ramp's START to hunt (an envelope.Outcome; None without one) and `setting` what the
-    method ran with (kick, rate, duration)."""
+    Parameters
+    ----------
+    method : str
+        The method that gave it.
+    name : str
+        The vehicle's model.
+    linear : CriticalSpeed
+        The linear critical speed of the vehicle's linear model over the caller's range.
+    hopf : Hopf or None
+        The Hopf point (None: no Jacobian at rest).
+    lyapunov : object or None
+        The Hopf point's kind from the field (None without a Hopf point).
+    kind : str or None
+        Its kind from the branch (None where no branch was followed).
+    kind_evidence : str
+        Why that kind, or why none.
+    speed : float or None
+        The nonlinear critical speed (None: not stated, `reason` says why).
+    bound : float or None
+        An upper bound on it, where a branch in doubt gives one.
+    partial : bool
+        Whether the method's evidence is in doubt.
+    reason : str
+        Why the speed is not stated, or what stopped the method.
+    evidence : object
+        The method's own (a Branch, a fold's Found, a RampResult, an ExcitationResult).
+    setting : dict
+        What the method ran with (kick, rate, duration).
+    start : object, optional
+        The kick run that showed a ramp's START to hunt.
+    vehicle : NonlinearVehicle, optional
+        The vehicle.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> from railsym.contact import contact_table, track_setup
+    >>> table = contact_table("S1002", "60E1", track_setup("standard", rolling_radius_mm=457.5))
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"), table=table,
+    ...                                     contact_smoothing=1e-4)
+    >>> found = railsym.nonlinear_critical_speed(wheelset, speed_range=(5 / 3.6, 600 / 3.6))
+    >>> found.method, found.partial, found.as_dict()["nonlinear_critical_speed_km_h"]
+    ('fold', False, 163.08)
+    """
 
     method: str
     name: str
@@ -249,20 +284,61 @@ def nonlinear_critical_speed(
     search=None,
     progress=None,
 ):
-    """The nonlinear critical speed of `nonlinear` (a NonlinearVehicle) by `method`
-    (module docstring): a NonlinearCriticalSpeed. `speed_range` [m/s], the caller's, is
-    where its linear critical speed and Hopf point are sought (`start`, a (Hopf,
-    CriticalSpeed) from hopf.start_point, skips that search). The methods' settings,
-    each refused by the methods that do not take it (TAKES): `speeds` [m/s], START END
-    of a ramp (ramp, fold) or the excitation's list; `kick` [m], the lateral kick of the
-    leading wheelset (the ramp and the excitation need one; the fold without `speeds`
-    takes its Search's); `rate` [m/s^2], a ramp's deceleration (default RAMP_RATE, or
-    the Search's); `duration` [s] of each excitation run (EXCITATION_DURATION_S);
-    `points` and `start_amplitude` [m] of the branch (continuation.Settings); `search`,
-    how the fold's ramp is chosen without `speeds` (fold.Search); `progress(orbit)`,
-    called with each orbit of a branch. ContinuationError where no Hopf point lies in
-    the range or the branch cannot start; InputError for a setting the method does not
-    take, or a ramp whose kick does not hunt at its START."""
+    """The nonlinear critical speed (from what speed a stable hunting cycle exists), by one
+    of four methods with one answer type, so that each method's answer reads the same.
+
+    Parameters
+    ----------
+    nonlinear : NonlinearVehicle
+        The vehicle.
+    method : {"fold", "branch", "ramp", "excitation"}
+        The fold from a ramp's cycle (default), the branch from the Hopf point, the ramp
+        or the excitation method.
+    speed_range : tuple of float
+        Where its linear critical speed and Hopf point are sought [m/s].
+    start : tuple, optional
+        A (Hopf, CriticalSpeed) from `start_point`, which skips that search.
+    speeds : sequence of float, optional
+        START END of a ramp (ramp, fold) or the excitation's list [m/s].
+    kick : float, optional
+        The leading wheelset's lateral kick [m] (the ramp and the excitation need one).
+    rate : float, optional
+        A ramp's deceleration [m/s²].
+    duration : float, optional
+        Each excitation run's length [s].
+    points : int, optional
+        The branch's orbits.
+    start_amplitude : float, optional
+        The branch's first orbit [m].
+    search : Search, optional
+        How the fold's ramp is chosen without `speeds`.
+    progress : callable, optional
+        Called with each orbit.
+
+    Returns
+    -------
+    NonlinearCriticalSpeed
+        ``.speed`` (None where not stated, ``.reason`` says why), ``.hopf``, ``.linear``,
+        ``.as_dict()``, ``.text()``.
+
+    Raises
+    ------
+    railsym.InputError
+        A setting the method does not take, or a ramp whose kick does not hunt at START.
+    railsym.hunting.ContinuationError
+        No Hopf point in `speed_range`, or a branch that cannot start.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> from railsym.contact import contact_table, track_setup
+    >>> table = contact_table("S1002", "60E1", track_setup("standard", rolling_radius_mm=457.5))
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"), table=table,
+    ...                                     contact_smoothing=1e-4)
+    >>> found = railsym.nonlinear_critical_speed(wheelset, speed_range=(5 / 3.6, 600 / 3.6))
+    >>> round(found.speed / railsym.KMH, 1), round(found.hopf.speed / railsym.KMH, 1)
+    (163.1, 489.4)
+    """
     given = dict(speeds=speeds, kick=kick, rate=rate, duration=duration, points=points)
     given |= dict(start_amplitude=start_amplitude, search=search, progress=progress)
     _check(method, given)

@@ -24,7 +24,21 @@ from ..units import KMH
 
 
 class ContinuationError(AnalysisError):
-    """The branch could not be started or followed; the message says what to try."""
+    """The branch could not be started or followed; the message says what to try.
+
+    An `railsym.AnalysisError`: the analysis, not the input, stopped.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> from railsym.hunting import ContinuationError, start_point
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))
+    >>> try:
+    ...     start_point(wheelset, (5 / 3.6, 100 / 3.6))  # below its critical speed
+    ... except ContinuationError as error:
+    ...     print(isinstance(error, railsym.RailsymError))
+    True
+    """
 
 
 @dataclass(frozen=True)
@@ -77,11 +91,38 @@ def require_jacobian(vehicle):
 
 
 def start_point(vehicle, speed_range, *, without_jacobian=False):
-    """(Hopf point, linear CriticalSpeed): where the hunting methods of `vehicle` (a
-    NonlinearVehicle) start, from the linear critical speed of `vehicle.linear` over
-    `speed_range` [m/s], the caller's; ContinuationError where that is no Hopf point.
-    `without_jacobian`: for a method that only simulates, a creep law with no Jacobian
-    at rest gives (None, the linear CriticalSpeed) instead of the error."""
+    """Where the hunting methods start: the Hopf point beside the linear critical speed of
+    the vehicle's linear model over the caller's speed range.
+
+    Parameters
+    ----------
+    vehicle : NonlinearVehicle
+        The vehicle.
+    speed_range : tuple of float
+        (low, high) [m/s].
+    without_jacobian : bool
+        For a method that only simulates: a creep law with no Jacobian at rest gives
+        (None, the linear CriticalSpeed) instead of the error.
+
+    Returns
+    -------
+    tuple
+        (Hopf point, linear CriticalSpeed).
+
+    Raises
+    ------
+    railsym.hunting.ContinuationError
+        No Hopf point there.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> from railsym.hunting import start_point
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))
+    >>> hopf, linear = start_point(wheelset, (5 / 3.6, 600 / 3.6))
+    >>> round(hopf.speed / railsym.KMH, 1), round(linear.critical_speed / railsym.KMH, 1)
+    (395.9, 395.9)
+    """
     from ..linear.stability import critical_speed
 
     linear = critical_speed(vehicle.linear, speed_range=tuple(speed_range))

@@ -8,7 +8,9 @@ forces from the profiles, saturating creep, and time-domain simulation.
     >>> table = contact_table("S1002", "60E1", track_setup("indian-broad", rolling_radius_mm=457.5))
     >>> run = simulate(NonlinearVehicle(coach, table=table, creep="polach"),
     ...                speed=300 / 3.6, duration=8.0, kick=3e-3)
-    >>> summary(run)["wheelsets"]           # lateral_amplitude_mm of each axle
+    >>> found = summary(run)
+    >>> found["diverged"], len(found["wheelsets"])  # each axle's lateral_amplitude_mm
+    (False, 4)
 
 Equations (x = (q, q'), speed V(t) prescribed):
 

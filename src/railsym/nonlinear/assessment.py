@@ -248,7 +248,34 @@ class Criterion:
 @dataclass(frozen=True)
 class Assessment:
     """EN 14363 stability of one run: per wheelset and per bogie frame a Criterion, the
-    windows (start [m] and speed at their middle [km/h]) and the band-pass used."""
+    windows and the band-pass used.
+
+    Parameters
+    ----------
+    window_m : float
+        The windows' length [m].
+    step_m : float
+        Their spacing [m].
+    window_start_m : ndarray
+        Each window's start [m].
+    window_speed_km_h : ndarray
+        The speed at each window's middle [km/h].
+    band : Band
+        The band-pass f0 ± 2 Hz.
+    wheelsets : tuple of Criterion
+        ΣY rms against its limit, one a wheelset.
+    bogie_frames : tuple of Criterion
+        Lateral acceleration rms against its limit, one a frame.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> coach = railsym.NonlinearVehicle(railsym.load("icf37"))
+    >>> run = railsym.simulate(coach, speed=200 / 3.6, duration=2.0, kick=1e-3)
+    >>> from railsym.nonlinear import assess
+    >>> assess(run).window_m
+    100.0
+    """
 
     window_m: float
     step_m: float
@@ -323,9 +350,42 @@ def _carried(group):
 
 
 def assess(sim, *, columns=None, frequency_hz=None, alpha=PASSENGER_ALPHA) -> Assessment:
-    """EN 14363 stability of a Simulation (module docstring): `columns` its histories if
-    already made; `frequency_hz` f0 if known, else the dominant frequency of the
-    wheelsets' sum Y (dominant_frequency); `alpha` Prud'homme's factor."""
+    """Running stability of a run as EN 14363 judges it: per wheelset the rms of its ΣY
+    over 100 m windows against half Prud'homme's limit, per bogie frame its lateral
+    acceleration against its limit.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run (of a model that declares its static wheel loads).
+    columns : dict, optional
+        Its histories if already made.
+    frequency_hz : float, optional
+        The band-pass's centre f0; default the dominant frequency of the wheelsets' ΣY.
+    alpha : float
+        Prud'homme's factor.
+
+    Returns
+    -------
+    Assessment
+        One Criterion a wheelset and a bogie frame, each with its limit and whether it
+        passes.
+
+    Raises
+    ------
+    railsym.ParameterError
+        A model without static wheel loads.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> coach = railsym.NonlinearVehicle(railsym.load("icf37"))
+    >>> run = railsym.simulate(coach, speed=200 / 3.6, duration=2.0, kick=1e-3)
+    >>> from railsym.nonlinear import assess
+    >>> found = assess(run)
+    >>> len(found.wheelsets), len(found.bogie_frames), round(found.wheelsets[0].limit, 2)
+    (4, 2, 24.7)
+    """
     data = histories(sim) if columns is None else columns
     rate = _sample_rate(sim.time)
     distance = sim.speed.distance(sim.time)

@@ -40,7 +40,22 @@ MAX_KICK_M = 0.05
 
 @dataclass(frozen=True)
 class SpeedProfile:
-    """V(t) = start + (end - start) t / duration, [m/s]: constant when start == end."""
+    """The speed of a run: V(t) = start + (end - start) t / duration [m/s], constant when
+    start == end (a ramp is how the ramp method finds where hunting stops).
+
+    Parameters
+    ----------
+    start, end : float
+        The speeds at t = 0 and at the end [m/s].
+    duration : float
+        The run's length [s].
+
+    Examples
+    --------
+    >>> from railsym.nonlinear import SpeedProfile
+    >>> SpeedProfile(start=30.0, end=20.0, duration=10.0).end
+    20.0
+    """
 
     start: float
     end: float
@@ -99,7 +114,25 @@ class TrackInputs:
 
 @dataclass(frozen=True)
 class TrackRecord:
-    """Rail channels on a uniform grid s = step * k, k = 0 .. n-1 [m] (module docstring)."""
+    """Rail channels on a uniform grid s = step * k, k = 0 .. n-1 [m] (the module's
+    docstring): what a run over irregular track reads.
+
+    Parameters
+    ----------
+    step : float
+        The grid's spacing [m].
+    rails : ndarray
+        The channels (alignment, cross level, vertical, gauge) over the grid [m].
+    source : str
+        Where it comes from, in words.
+
+    Examples
+    --------
+    >>> from railsym.nonlinear import synthesised
+    >>> record = synthesised("fra-4", length_m=200.0)
+    >>> record.step, record.rails.shape
+    (0.25, (4, 800))
+    """
 
     step: float
     rails: np.ndarray  # (4, n): CHANNELS
@@ -161,9 +194,34 @@ FADE_IN_M = 20.0
 
 
 def synthesised(spectrum, *, length_m, step_m=0.25, seed=0, wavelengths_m=WAVELENGTHS_M):
-    """A random record with the spectrum's PSDs between the wavelengths
-    (railsym.ride_quality.spectra.synthesise_rails: vertical profile, cross level and
-    alignment, no gauge variation), faded in over FADE_IN_M."""
+    """A random track record with a spectrum's PSDs between the wavelengths (vertical
+    profile, cross level and alignment, no gauge variation), faded in at its start, so
+    that a run over it starts smoothly.
+
+    Parameters
+    ----------
+    spectrum : str or TrackSpectrum
+        A bundled spectrum ('fra-4', ...) or a CSV file.
+    length_m : float
+        The record's length [m].
+    step_m : float
+        Its spacing [m].
+    seed : int
+        The random seed (the same record for the same seed).
+    wavelengths_m : tuple of float
+        The band of wavelengths [m].
+
+    Returns
+    -------
+    TrackRecord
+        The record.
+
+    Examples
+    --------
+    >>> from railsym.nonlinear import synthesised
+    >>> synthesised("fra-4", length_m=200.0, seed=1).source
+    'fra-4, seed 1, wavelengths 3-150 m'
+    """
     from ..ride_quality import spectra
     from ..ride_quality.response import spectrum as find
 
@@ -181,10 +239,36 @@ def synthesised(spectrum, *, length_m, step_m=0.25, seed=0, wavelengths_m=WAVELE
 
 
 def read_record(path) -> TrackRecord:
-    """A measured record from a CSV file: a header naming `distance` and the components
-    (COMPONENTS, each optional but one needed), each with its unit after an underscore
-    (m or mm), e.g. distance_m,alignment_mm,cross_level_mm,vertical_mm,gauge_mm; then rows
-    of increasing, evenly spaced distance (blank lines and # comments skipped)."""
+    r"""A measured track record from a CSV file: a header naming `distance` and the
+    components, each with its unit after an underscore (m or mm), e.g.
+    ``distance_m,alignment_mm,cross_level_mm,vertical_mm,gauge_mm``; then rows of
+    increasing, evenly spaced distance (blank lines and # comments skipped).
+
+    Parameters
+    ----------
+    path : str or path
+        The file.
+
+    Returns
+    -------
+    TrackRecord
+        The record; a component the file does not give is zero.
+
+    Raises
+    ------
+    railsym.InputError
+        A header or row that cannot be read, uneven spacing, naming the line.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from railsym.nonlinear import read_record
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "line.csv"
+    >>> rows = "".join(f"{k * 0.25},0.0\n" for k in range(400))
+    >>> _ = path.write_text("distance_m,alignment_mm\n" + rows)
+    >>> read_record(path).rails.shape
+    (4, 400)
+    """
     path = Path(path)
     try:
         lines = [

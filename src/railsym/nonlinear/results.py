@@ -60,7 +60,30 @@ def contact_states(sim):
 
 
 def histories(sim) -> dict:
-    """{column: array over the samples} (module docstring); units in the names."""
+    """A run's time histories by column, units in the names: what `simulate` writes to
+    histories.csv.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run.
+
+    Returns
+    -------
+    dict
+        {column: array over the samples}: per axle its lateral displacement, velocity and
+        yaw; per wheel Y, Q, Y/Q, creepages and contact angle; per axle ΣY; bodies'
+        accelerations.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))  # the cone
+    >>> from railsym.nonlinear import histories
+    >>> columns = histories(railsym.simulate(wheelset, speed=100 / 3.6, duration=0.5))
+    >>> list(columns)[:3]
+    ['time_s', 'speed_km_h', 'wheelset.lateral_mm']
+    """
     vehicle = sim.vehicle
     contact, pose, rates, drive = contact_states(sim)
     out = {"time_s": sim.time, "speed_km_h": sim.speed.at(sim.time) / KMH}
@@ -109,8 +132,30 @@ def accelerations(sim, drive):
 
 
 def lateral_amplitudes(sim, *, window=AMPLITUDE_WINDOW_S) -> dict:
-    """{axle: half the peak-to-peak lateral displacement [mm] over the run's last `window`
-    seconds} (of what ran, for a run that stopped early)."""
+    """Half the peak-to-peak lateral displacement of each axle over the run's last `window`
+    seconds (of what ran, for a run that stopped early): the size of a limit cycle.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run.
+    window : float
+        The stretch at the end [s].
+
+    Returns
+    -------
+    dict
+        {axle: amplitude [mm]}.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))  # the cone
+    >>> from railsym.nonlinear import lateral_amplitudes
+    >>> run = railsym.simulate(wheelset, speed=100 / 3.6, duration=1.0, kick=1e-3)
+    >>> round(lateral_amplitudes(run)["wheelset"], 3)
+    0.569
+    """
     vehicle = sim.vehicle
     _, pose, _, _ = contact_states(sim)
     last = sim.time >= sim.time[-1] - window
@@ -124,11 +169,37 @@ def lateral_amplitudes(sim, *, window=AMPLITUDE_WINDOW_S) -> dict:
 def summary(
     sim, *, files=(), window=AMPLITUDE_WINDOW_S, columns=None, nonlinear_critical_speed=None
 ) -> dict:
-    """What a script reads: per axle lateral_amplitude_mm (half the peak-to-peak over the
-    last `window` seconds), whether the run diverged (and at what time, which wheel, what
-    happened), what the kick did and what that says (envelope.kick_outcome, with the
-    nonlinear critical speed [m/s] where known), the largest |Y/Q| and |sum Y|, the run's
-    statistics and the files written; `columns` the run's histories if already made."""
+    """What a script reads of a run: per axle its lateral amplitude, whether the run
+    diverged (when, which wheel, what happened), what the kick did and what that says,
+    the largest abs(Y/Q) and abs(ΣY), the run's statistics and the files written.
+
+    Parameters
+    ----------
+    sim : Simulation
+        The run.
+    files : sequence of str
+        The files written, to list.
+    window : float
+        The stretch at the end for the amplitudes [s].
+    columns : dict, optional
+        The run's histories if already made.
+    nonlinear_critical_speed : float, optional
+        Where known [m/s], so that the kick's outcome is judged against it.
+
+    Returns
+    -------
+    dict
+        The summary (summary.json of `railsym simulate`).
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))  # the cone
+    >>> from railsym.nonlinear import summary
+    >>> found = summary(railsym.simulate(wheelset, speed=100 / 3.6, duration=1.0))
+    >>> found["diverged"], found["wheelsets"][0]["axle"]
+    (False, 'wheelset')
+    """
     data = histories(sim) if columns is None else columns
     quotients = [  # Y/Q is NaN where a wheel carries no load: those samples have none
         np.abs(v[np.isfinite(v)]).max()

@@ -46,7 +46,27 @@ LOAD_TOLERANCE = 1e-9
 
 @dataclass(frozen=True)
 class Event:
-    """Why a run stopped early."""
+    """Why a run stopped early: the run keeps its files and the command line exits 2,
+    saying when, which wheel and what happened.
+
+    Parameters
+    ----------
+    time : float
+        When [s].
+    contact : str
+        The wheel.
+    kind : str
+        What happened ('lift', 'flange climb', 'not finite').
+    detail : str
+        In words.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))  # the cone
+    >>> railsym.simulate(wheelset, speed=100 / 3.6, duration=0.5).event is None  # ran through
+    True
+    """
 
     time: float
     contact: str
@@ -64,7 +84,37 @@ class Event:
 
 @dataclass
 class Simulation:
-    """One run: states at the sample times, and what stopped it (None: it ran through)."""
+    """One run: states at the sample times, and what stopped it (None: it ran through).
+
+    Parameters
+    ----------
+    vehicle : NonlinearVehicle
+        What ran.
+    speed : SpeedProfile
+        V(t).
+    time : ndarray
+        The sample times [s].
+    states : ndarray
+        (q, q') at each sample.
+    event : Event or None
+        What stopped it.
+    track : TrackRecord, optional
+        The irregularities it ran over.
+    stats : dict
+        The integrator's counts (steps, rejected steps, seconds).
+    kick : float, optional
+        The kick it started from [m].
+    curve : CurveRecord, optional
+        The curve inputs it ran over.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))  # the cone
+    >>> run = railsym.simulate(wheelset, speed=100 / 3.6, duration=1.0)
+    >>> float(run.time[-1]), run.speed.start == run.speed.end
+    (1.0, True)
+    """
 
     vehicle: object
     speed: SpeedProfile
@@ -265,12 +315,58 @@ def simulate(
     initial=None,
     progress=None,
 ) -> Simulation:
-    """Run `vehicle` (a NonlinearVehicle) for `duration` [s] at `speed` [m/s] (a ramp to
-    `end_speed`), the leading wheelset shifted laterally by `kick` [m] on its rails at
-    t = 0 (initial_state; or from the state `initial`), over `track` (a TrackRecord) or
-    smooth track, and `curve` (a CurveRecord: railsym.curving.dynamic.simulate_layout
-    builds it from a track layout, on laterally rigid track) or straight track;
-    `progress` is called with the fraction done (compiled path)."""
+    """A time-domain run of the nonlinear vehicle, from a kick of its leading wheelset,
+    until the end or until it diverges (a wheel lifting, flange climb, a state no longer
+    finite).
+
+    Parameters
+    ----------
+    vehicle : NonlinearVehicle
+        The vehicle.
+    speed : float
+        The speed [m/s] (the ramp's start with `end_speed`).
+    duration : float
+        The run's length [s].
+    end_speed : float, optional
+        The speed at the end of a linear ramp [m/s].
+    kick : float
+        The leading wheelset's lateral shift on its rails at t = 0 [m], with the height
+        and roll that keep each wheel's static load.
+    track : TrackRecord, optional
+        Rail irregularities (`read_record`, `synthesised`); None is smooth track.
+    curve : CurveRecord, optional
+        Curve inputs (``railsym.simulate_layout`` builds them); None is straight track.
+    method : str
+        'dopri5' (the compiled Dormand–Prince loop) or scipy's 'RK45', 'DOP853', 'Radau',
+        'BDF' (these two with the exact Jacobian).
+    rtol : float
+        The relative tolerance.
+    sample_rate : float
+        Samples per second of the stored states [Hz].
+    initial : ndarray, optional
+        A start state instead of the kick.
+    progress : callable, optional
+        Called with the fraction done (compiled path).
+
+    Returns
+    -------
+    Simulation
+        The states at the sample times and ``.event``, what stopped the run (None: it
+        ran through).
+
+    Raises
+    ------
+    railsym.InputError
+        A setting off its domain, naming it.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))  # the cone
+    >>> run = railsym.simulate(wheelset, speed=100 / 3.6, duration=1.0, kick=1e-3)
+    >>> run.event, run.states.shape  # below its critical speed: no divergence
+    (None, (201, 4))
+    """
     if method not in METHODS:
         raise InputError(f"unknown integration method {method!r}; choose from {', '.join(METHODS)}")
     profile = SpeedProfile(
@@ -359,9 +455,32 @@ def _compiled(drive, x0, times, *, rtol, progress=None, chunks=40):
 
 
 def simulate_speeds(vehicle, speeds, **options):
-    """One run per speed [m/s] (the other options as simulate's): one after the other on
-    the compiled loop, which is faster per run than integrating them together with one
-    shared step (each speed's adaptive steps differ; a shared step takes the smallest)."""
+    """One run per speed, one after the other on the compiled loop, which is faster per run
+    than integrating them together with one shared step (each speed's adaptive steps
+    differ; a shared step takes the smallest).
+
+    Parameters
+    ----------
+    vehicle : NonlinearVehicle
+        The vehicle.
+    speeds : sequence of float
+        The speeds [m/s].
+    **options
+        As `simulate` takes them (duration, kick, ...).
+
+    Returns
+    -------
+    list of Simulation
+        One run per speed, in order.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))  # the cone
+    >>> from railsym.nonlinear import simulate_speeds
+    >>> [run.event for run in simulate_speeds(wheelset, [15.0, 30.0], duration=0.5)]
+    [None, None]
+    """
     return [simulate(vehicle, speed=float(v), **options) for v in np.atleast_1d(speeds)]
 
 

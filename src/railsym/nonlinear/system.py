@@ -175,12 +175,47 @@ class Contact:
 
 
 class NonlinearVehicle:
-    """A vehicle (railsym.Vehicle) with nonlinear contact: `table` a level-wheelset
-    contact table (railsym.contact.contact_table) or None for the linear model's cone on a
-    knife-edge rail; `creep` a law name or object; `friction` its mu; `contact_smoothing`
-    [m] the width over which the table's channels are smoothed (geometry.smoothed; 0:
-    the table as computed); `two_point`, a tread and a flange point on every wheel
-    (geometry.two_point, railsym.nonlinear.forces) instead of the rigid table's one."""
+    """A vehicle with nonlinear wheel–rail contact: the same bodies and suspension as its
+    linear model, with contact geometry from the profiles, flange contact, creep forces
+    that saturate and wheels that can lift.
+
+    ``.derivative(x, V)`` is the right-hand side, ``.jacobian(x, V)`` its exact Jacobian,
+    ``.linear`` the linear model with the table's exact slopes at the centred position,
+    ``.with_values({...})`` the same contact on other values.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle (``railsym.load``).
+    table : ContactTable, optional
+        A level-wheelset contact table (``railsym.contact_table``); None takes the linear
+        model's cone on a knife-edge rail, so that both routes can be compared.
+    creep : str or law
+        A creep law's name ('linear', 'shen-hedrick-elkins', 'polach') or object.
+    friction : float, optional
+        The law's μ (default its own).
+    surface : {"dry", "wet"}, optional
+        Polach's published sets.
+    contact_smoothing : float
+        The width [m] over which the table's channels are smoothed (0: as computed), so
+        that Newton's method can pass a contact-point jump.
+    two_point : bool
+        A tread and a flange point on every wheel instead of the rigid table's one.
+
+    Raises
+    ------
+    railsym.InputError
+        An unknown law, a friction off (0, 1], a model without contacts.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))
+    >>> rest = np.zeros(4)  # (q, q') of its two coordinates
+    >>> float(np.abs(wheelset.derivative(rest, 30.0)).max())  # rest is an equilibrium
+    0.0
+    """
 
     def __init__(
         self,
