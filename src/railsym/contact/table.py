@@ -145,6 +145,8 @@ class ContactTable:
         Where each wheel reaches flange contact [mm].
     setup : dict
         The profiles and track, in words and values.
+    _cache : dict
+        The interpolants made so far (internal).
 
     Examples
     --------

@@ -30,8 +30,35 @@ DIRECTIONS = {"left": 1.0, "right": -1.0}
 
 @dataclass(frozen=True)
 class SteadyCurve:
-    """A circular curve of `radius_m` to the `direction` with cant `cant_mm` over the
-    cant base `cant_base_mm`, run at `speed` [m/s]."""
+    """A circular curve with cant, run at a speed: what steady curving solves for.
+    ``SteadyCurve.with_deficiency(...)`` makes one from its cant deficiency.
+
+    Parameters
+    ----------
+    radius_m : float
+        The radius [m].
+    cant_mm : float
+        The cant [mm].
+    speed : float
+        The speed [m/s].
+    direction : {"left", "right"}
+        Which way it turns.
+    cant_base_mm : float
+        The distance the cant is measured over [mm].
+
+    Raises
+    ------
+    railsym.InputError
+        A radius, cant or speed off its domain.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> curve = railsym.SteadyCurve.with_deficiency(radius_m=600.0, deficiency_mm=75.0,
+    ...                                             speed=100 / 3.6, cant_base_mm=1750.0)
+    >>> round(curve.cant_mm)
+    154
+    """
 
     radius_m: float
     cant_mm: float

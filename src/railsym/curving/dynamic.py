@@ -116,11 +116,39 @@ def _reference_track(layout, reference):
 
 
 def simulate_layout(nonlinear, layout, *, speed, duration, start_m=None, **options):
-    """simulate() of `nonlinear` on laterally rigid track over `layout` (a TrackLayout)
-    from its reference at `start_m` (None: first_start, the whole vehicle on the
-    layout's first point) at `speed` [m/s] for `duration` [s]; `options` those of
-    simulate (end_speed, kick, track, method, rtol, sample_rate, initial, progress).
-    The curve takes the NumPy right-hand side (simulate's docstring)."""
+    """A run over a track layout on laterally rigid track: each curve input of the
+    generated model takes the layout's value at its station.
+
+    Parameters
+    ----------
+    nonlinear : NonlinearVehicle
+        The vehicle.
+    layout : TrackLayout
+        The layout.
+    speed : float
+        The speed [m/s].
+    duration : float
+        The run's length [s].
+    start_m : float, optional
+        Where the vehicle's reference starts [m] (None: the whole vehicle on the
+        layout's first point).
+    **options
+        Those of ``railsym.simulate`` (end_speed, kick, track, method, rtol, sample_rate,
+        initial, progress).
+
+    Returns
+    -------
+    Simulation
+        The run.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))
+    >>> layout = railsym.TrackLayout.curve(radius_m=600.0, cant_mm=0.0, cant_base_mm=1500.0)
+    >>> railsym.simulate_layout(wheelset, layout, speed=20.0, duration=2.0).event is None
+    True
+    """
     end_speed = options.get("end_speed")
     profile = SpeedProfile(float(speed), float(speed if end_speed is None else end_speed),
                            float(duration))  # fmt: skip

@@ -143,8 +143,33 @@ class TrackPoint:
 
 @dataclasses.dataclass(frozen=True, eq=False, kw_only=True)
 class TrackLayout:
-    """Points joined linearly; build one with curve(), from_points() or read_layout(),
-    which check it (so does the constructor, naming points by number)."""
+    """A track layout: points joined linearly (straights, clothoid transitions with linear
+    cant ramps, circles). Build one with ``curve()``, ``from_points()`` or
+    ``railsym.curving.layout.read_layout()``, which check it (so does the constructor,
+    naming points by number).
+
+    Parameters
+    ----------
+    distance_m : ndarray
+        The points' distance along the track [m], increasing.
+    curvature_1_m : ndarray
+        The curvature at each point [1/m] (positive to the left).
+    cant_mm : ndarray
+        The cant at each point [mm].
+    gauge_widening_mm : ndarray
+        The gauge widening at each point [mm].
+    cant_base_mm : float
+        The distance the cant is measured over [mm].
+    source : str
+        Where it comes from, in words.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> layout = railsym.TrackLayout.curve(radius_m=600.0, cant_mm=0.0, cant_base_mm=1500.0)
+    >>> float(layout.distance_m[-1])
+    420.0
+    """
 
     distance_m: np.ndarray
     curvature_1_m: np.ndarray

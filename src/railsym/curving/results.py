@@ -169,8 +169,31 @@ def _criterion_dict(c):
 
 
 def curving_result(solution: Solution, *, friction=None) -> Curving:
-    """The Curving answer of `solution`, its wheel forces read from the contacts of the
-    NonlinearVehicle it was solved on (for a linear solution: at its displacement)."""
+    """What a steady solution says per axle and wheel, with the criteria (EN 14363, Nadal),
+    its wheel forces read from the contacts of the vehicle it was solved on.
+
+    Parameters
+    ----------
+    solution : Solution
+        From `steady_curving` or `linear_curving` (read at its displacement).
+    friction : float, optional
+        The μ Nadal's limit is taken at (default the creep law's).
+
+    Returns
+    -------
+    Curving
+        ``.axles`` (shift, angle of attack, each wheel's forces), ``.criteria``,
+        ``.as_dict()``.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))  # the cone
+    >>> curve = railsym.SteadyCurve(radius_m=600.0, cant_mm=0.0, speed=20.0)
+    >>> found = railsym.curving_result(railsym.steady_curving(wheelset, curve))
+    >>> round(float(found.axles[0].angle_of_attack_mrad), 3)
+    0.278
+    """
     nonlinear, curve = solution.vehicle, solution.curve
     shifts = _axle_poses(nonlinear, solution.q, _curvature(solution))
     forces = _wheel_forces(nonlinear, solution)

@@ -300,9 +300,32 @@ class CompiledCircle:
 
 
 def steady_curving(nonlinear, curve: SteadyCurve, *, start: Solution | None = None) -> Solution:
-    """The nonlinear vehicle's steady state on `curve` by continuation from straight
-    track, or from `start` (a converged Solution on another curve: a sweep's previous
-    point), module docstring."""
+    """The nonlinear vehicle's steady state on a curve: Newton's method with the exact
+    Jacobian, continued in curvature and cant from straight track (or from `start`), so
+    that flange contact is reached smoothly.
+
+    Parameters
+    ----------
+    nonlinear : NonlinearVehicle
+        The vehicle.
+    curve : SteadyCurve
+        The curve.
+    start : Solution, optional
+        A converged solution on another curve (a sweep's previous point).
+
+    Returns
+    -------
+    Solution
+        ``.q`` the equilibrium, ``.converged`` and, where it is not, ``.reason``.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))  # the cone
+    >>> curve = railsym.SteadyCurve(radius_m=600.0, cant_mm=0.0, speed=20.0)
+    >>> railsym.steady_curving(wheelset, curve).converged
+    True
+    """
     if start is not None and start.converged and start.method == "nonlinear":
         nonlinear, origin, q = start.vehicle, start.curve, start.q.copy()
     else:
@@ -337,8 +360,29 @@ def steady_curving(nonlinear, curve: SteadyCurve, *, start: Solution | None = No
 
 
 def linear_curving(nonlinear, curve: SteadyCurve) -> Solution:
-    """K(V) q = F_d(V) xi: the steady response to the curve of the NonlinearVehicle's
-    linear model (on laterally rigid track)."""
+    """K(V) q = F_d(V) xi: the steady response to the curve of the vehicle's linear model
+    (the classical linear curving theory, a solve), on laterally rigid track.
+
+    Parameters
+    ----------
+    nonlinear : NonlinearVehicle
+        The vehicle (its linear model is used).
+    curve : SteadyCurve
+        The curve.
+
+    Returns
+    -------
+    Solution
+        The linear equilibrium.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))  # the cone
+    >>> curve = railsym.SteadyCurve(radius_m=600.0, cant_mm=0.0, speed=20.0)
+    >>> railsym.linear_curving(wheelset, curve).method
+    'linear'
+    """
     nonlinear = rigid_track(nonlinear)
     vehicle = nonlinear.linear
     _, _, stiffness = vehicle.matrices(curve.speed)
@@ -379,9 +423,32 @@ def _check_stations(nonlinear):
 
 
 def curving_sweep(nonlinear, curves, *, linear=False) -> list:
-    """Solutions on each of `curves` in turn, each continued from the last converged one
-    (a sweep in radius or speed follows its solutions, flange contact reached
-    smoothly); `linear`: linear_curving on each."""
+    """Solutions on each curve in turn, each continued from the last converged one, so that
+    a sweep in radius or speed follows its solutions.
+
+    Parameters
+    ----------
+    nonlinear : NonlinearVehicle
+        The vehicle.
+    curves : sequence of SteadyCurve
+        The curves, in the order to follow.
+    linear : bool
+        `linear_curving` on each instead.
+
+    Returns
+    -------
+    list of Solution
+        One a curve.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))  # the cone
+    >>> curve = railsym.SteadyCurve(radius_m=600.0, cant_mm=0.0, speed=20.0)
+    >>> curves = [railsym.SteadyCurve(radius_m=r, cant_mm=0.0, speed=20.0) for r in (1000.0, 600.0)]
+    >>> [solution.converged for solution in railsym.curving_sweep(wheelset, curves)]
+    [True, True]
+    """
     out, start = [], None
     for curve in curves:
         if linear:

@@ -119,10 +119,43 @@ class CurvingSensitivity:
 def curving_sensitivity(
     nonlinear, curve, *, parameters=None, objectives=None, solution=None
 ) -> CurvingSensitivity:
-    """Exact elasticities of the curving `objectives` (names of OBJECTIVES; default all)
-    on `curve` to `parameters` (names of the model's parameters and the creep law's;
-    default all) of `nonlinear` (a NonlinearVehicle), at its steady state on the curve
-    (steady_curving's, or `solution`, a converged one on this curve), module docstring."""
+    """Exact elasticities of the curving objectives on a curve to the parameters of the
+    model and of the creep law, at the vehicle's steady state there: what moves wear and
+    attack, in milliseconds after one solve.
+
+    Parameters
+    ----------
+    nonlinear : NonlinearVehicle
+        The vehicle.
+    curve : SteadyCurve
+        The curve.
+    parameters : list of str, optional
+        Parameter names (default all).
+    objectives : list of str, optional
+        Of 'attack', 'T_gamma', 'Y_over_Q', 'sum_Y' (default all).
+    solution : Solution, optional
+        A converged solution on this curve (else `steady_curving`'s).
+
+    Returns
+    -------
+    CurvingSensitivity
+        ``.objectives[name].rows``, one elasticity a parameter; ``.as_dict()``.
+
+    Raises
+    ------
+    railsym.AnalysisError
+        No steady state on the curve.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> wheelset = railsym.NonlinearVehicle(railsym.load("wheelset_restrained"))  # the cone
+    >>> curve = railsym.SteadyCurve(radius_m=600.0, cant_mm=0.0, speed=20.0)
+    >>> found = railsym.curving_sensitivity(wheelset, curve, objectives=["attack"],
+    ...                                     parameters=["restraint_yaw_stiffness"])
+    >>> round(found.objectives["attack"].rows[0].elasticity, 4)
+    -0.1406
+    """
     objectives = list(objectives or OBJECTIVES)
     unknown = [o for o in objectives if o not in OBJECTIVES]
     if unknown:

@@ -140,9 +140,27 @@ def curving_objectives(vehicle, curves, *, contact=None, linear=False, table=Non
 
 
 def pareto_front(values, senses) -> np.ndarray:
-    """Which rows of `values` (designs x objectives) no other row dominates, each column
-    raised or lowered as its sense ('max' or 'min') says; a row with a missing (NaN)
-    value is on no front (False)."""
+    """Which rows no other row dominates, each column raised or lowered as its sense says:
+    the designs worth choosing between.
+
+    Parameters
+    ----------
+    values : array_like
+        Designs x objectives.
+    senses : sequence of {"max", "min"}
+        One a column.
+
+    Returns
+    -------
+    ndarray of bool
+        True on the front; a row with a missing (NaN) value is on no front.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> railsym.pareto_front([[1.0, 2.0], [2.0, 1.0], [0.5, 3.0]], ["max", "min"])
+    array([False,  True, False])
+    """
     a = np.asarray(values, dtype=float)
     if a.ndim != 2 or a.shape[1] != len(senses):
         raise ParameterError(f"pareto_front: {a.shape} values for {len(senses)} senses")
@@ -408,14 +426,58 @@ def tradeoff(
     nonlinear=None,
     search=None,
 ) -> Tradeoff:
-    """The trade-off between the critical speed and the curving `objective` over the
-    designs of `vary` ({name: (low_factor, high_factor)}, design_factors), module
-    docstring; `workers` local processes (railsym.studies.study.executor); `refine`
-    rounds of designs added about the front (default REFINE_ROUNDS with two or more
-    parameters, 0 with one: a sweep's front is its own). With `nonlinear` (a Contact on
-    profiles) the critical speed is the nonlinear one on that contact, the fold found by
-    `search` (railsym.hunting.fold.Search; None: its defaults) from the Hopf point in
-    `speed_range`; the curves are run on `contact` all the same."""
+    """The trade-off between the critical speed and a curving objective over designs that
+    scale named parameters, with its Pareto front and where the current set lies.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The vehicle at its current set.
+    vary : dict
+        {name: (low_factor, high_factor)}, the designs' range.
+    curves : sequence of SteadyCurve
+        The curves the objective is taken in.
+    points : int
+        Designs per parameter.
+    contact : Contact, optional
+        The profiles and creep law the curves are run on (default the cone).
+    objective : {"T_gamma", "attack", "Y_over_Q", "sum_Y"}
+        The curving objective.
+    speed_range : tuple of float
+        Where the critical speed is sought [m/s].
+    seed : int
+        The sample's seed (two or more parameters).
+    linear : bool
+        Linear curving instead of the nonlinear equilibrium.
+    workers : int, optional
+        Local processes.
+    refine : int, optional
+        Rounds of designs added about the front.
+    nonlinear : Contact, optional
+        The critical speed is the nonlinear one on that contact (the fold).
+    search : Search, optional
+        How the fold is found.
+
+    Returns
+    -------
+    Tradeoff
+        ``.rows`` the designs, ``.front``, ``.current``, ``.as_dict()``.
+
+    Raises
+    ------
+    railsym.InputError
+        An unknown parameter, a range off its domain.
+
+    Examples
+    --------
+    >>> import railsym
+    >>> curve = railsym.SteadyCurve(radius_m=600.0, cant_mm=0.0, speed=20.0)
+    >>> found = railsym.tradeoff(railsym.load("wheelset_restrained"), curves=[curve],
+    ...                          vary={"restraint_yaw_stiffness": (0.5, 2.0)}, points=3,
+    ...                          objective="attack", speed_range=(1, 200))
+    >>> len(found.rows), found.current.dominated
+    (3, False)
+    """
     check_inputs(vehicle, vary=vary, points=points, curves=curves, objective=objective,
                  contact=contact, nonlinear=nonlinear)  # fmt: skip
     check_range(speed_range)
