@@ -18,7 +18,7 @@ coefficients, and the speed V [m/s] (used by Polach's slip-velocity-dependent fr
 result holds Fx, Fy [N] and the spin moment Mz [N m] of shape (3, ...) and their partial
 derivatives with respect to (ξx, ξy, φ, N), shape (3, 4, ...) (None with jacobian=False).
 
-Signs are those of railsym's linear model (generator/contact.py, README "Physics
+Signs are those of railsym's linear model (generator/contact.py, docs/physics.md "Physics
 conventions"): forces on the wheel oppose the creepage, Fx = -f11 ξx, Fy = -f22 ξy - f23 φ,
 Mz = f23 ξy - f33 φ, Kalker's f11, f22, f23, f33 being railsym's creep_longitudinal,
 creep_lateral, creep_lateral_spin and creep_spin.
@@ -40,7 +40,7 @@ resultant past μN; railsym then scales (Fx, Fy) down to μN (its addition). Pol
 is not differentiable at zero creepage (c_jj follows the creepage's direction): the steady
 state has no Jacobian and no Hopf point (manchester1's small cycles stand at 293.5 km/h at
 every amplitude to 0.02 mm, where the crossing of the slopes along the axes lies at 280.2
-km/h, README).
+km/h, docs/nonlinear.md).
 """
 
 from __future__ import annotations

@@ -57,7 +57,7 @@ TAKES = {
     "ramp": ("speeds", "kick", "rate"),
     "excitation": ("speeds", "kick", "duration"),
 }
-#: Deceleration [m/s^2] of a ramp from the caller's START (README: at 1 km/h per s the
+#: Deceleration [m/s^2] of a ramp from the caller's START (docs/nonlinear.md: at 1 km/h per s the
 #: restrained wheelset's ramp stops 1.5 km/h below its fold).
 RAMP_RATE = 1.0 * KMH
 
@@ -438,7 +438,7 @@ def _ramp_speeds(method, speeds):
 def _hunts_at(nonlinear, speed, kick, method):
     """The Outcome of a kick run at a ramp's START, once it shows that the kick hunts
     there (InputError otherwise): a ramp that starts on no cycle stops where the kick
-    dies out, which says nothing (icf37 at 450 km/h, README)."""
+    dies out, which says nothing (icf37 at 450 km/h, docs/nonlinear.md)."""
     runs = excitation(nonlinear, [speed], kick=kick, duration=EXCITATION_DURATION_S)
     hunting = runs.runs[0]
     if hunting.verdict != "sustained":

@@ -104,7 +104,7 @@ class Search:
     down to below 90 % of the start, at `rate` [m/s^2] down to `end_fraction` of the
     Hopf speed; then the fold from its cycle. icf37 at mu 0.2 does not hunt from 0.8 of
     its Hopf speed, where the kick falls outside the large cycles' basin, but does from
-    0.95 (README); the lower starts are for a vehicle whose hunting there climbs the
+    0.95 (docs/nonlinear.md); the lower starts are for a vehicle whose hunting there climbs the
     flange (the restrained wheelset at 9.6 MN m/rad from 0.8 of 591 km/h)."""
 
     start_fractions: tuple = (0.8, 0.95, 1.1, 0.6, 0.45)

@@ -7,7 +7,7 @@ The linear model (NonlinearVehicle.linear: the table's slopes at the centred pos
 gives the speed where a complex pair crosses; the Hopf point is where the oscillatory
 eigenvalue of the exact Jacobian at rest crosses the imaginary axis, within a few per
 cent of it (Brent's method). A creep law without a derivative at zero creepage
-(Polach's) has no Jacobian at rest and so no Hopf point (README, "No Hopf point with
+(Polach's) has no Jacobian at rest and so no Hopf point (docs/nonlinear.md, "No Hopf point with
 Polach's law"): the methods that only simulate run without one.
 """
 

@@ -23,7 +23,7 @@ the axle's lateral position Y):
   (r0 the nominal rolling radius) and the contact point a = (r sin(theta), s p,
   -r cos(theta)) in axle axes (geometry module: rolling radius r, lateral position p,
   lead theta).
-- creepages as the linear model defines them (README, Physics conventions), here exact:
+- creepages as the linear model defines them (docs/physics.md), here exact:
   xi_x = v_x / V, xi_y = v_y / V along the track's x and y, spin = w . R e_z / V =
   yaw' cos(roll) / V (0 for a contact without spin creep); creep forces Fx, Fy (along the
   track's x, y) and the spin moment Mz (about the axle's z) from the creep law
