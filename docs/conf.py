@@ -5,6 +5,8 @@ from the docstrings of every public name (autodoc, numpydoc), and numpydoc's val
 makes a public name without its Parameters, Returns or Examples a warning, so a build
 with -W fails on it."""
 
+from pathlib import Path
+
 import railsym
 
 # The top-level names load on first use (railsym.__getattr__): load them all, so that
@@ -39,7 +41,9 @@ numpydoc_validation_exclude = {r"\.[A-Z]\w*\.\w+$"}
 
 html_theme = "pydata_sphinx_theme"
 html_title = "railsym"
-html_theme_options = {"navigation_depth": 2, "show_toc_level": 2}
+html_theme_options = {"navigation_depth": 2, "show_toc_level": 2, "header_links_before_dropdown": 3}
+# The left column only where a page has pages below it (the API reference).
+html_sidebars = {page.stem: [] for page in Path(__file__).parent.glob("*.md")}
 html_show_sourcelink = False
 
 
