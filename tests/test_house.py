@@ -140,14 +140,22 @@ def _functions():
                     yield path.relative_to(ROOT), node
 
 
+def _docstring_lines(node):
+    """The lines of a function's docstring (its numpydoc sections are not code)."""
+    first = node.body[0]
+    is_doc = isinstance(first, ast.Expr) and isinstance(first.value, ast.Constant)
+    return first.end_lineno - first.lineno + 1 if is_doc and len(node.body) > 1 else 0
+
+
 def test_no_function_is_over_60_lines_or_takes_more_than_6_positional_parameters():
     """In src/railsym and generator/: a long function is split into named steps, and what
-    goes beyond six positional parameters is an option, taken by keyword."""
+    goes beyond six positional parameters is an option, taken by keyword. The lines are
+    the code's: a docstring's Parameters, Returns and Examples do not count."""
     too_big = []
     for path, node in _functions():
         positional = [a.arg for a in node.args.posonlyargs + node.args.args]
         positional = [a for a in positional if a not in ("self", "cls")]
-        length = node.end_lineno - node.lineno + 1
+        length = node.end_lineno - node.lineno + 1 - _docstring_lines(node)
         if length > 60 or len(positional) > 6:
             too_big.append(f"{path}:{node.lineno} {node.name}")
     assert not too_big, too_big
