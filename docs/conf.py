@@ -22,9 +22,6 @@ extensions = ["sphinx.ext.autodoc", "numpydoc", "myst_parser"]
 source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
 exclude_patterns = ["_build"]
 myst_heading_anchors = 3
-# Links to the repository's files (../generator/..., ../src/...) are paths in the clone,
-# not pages of the site: myst leaves them as they are.
-suppress_warnings = ["myst.xref_missing"]
 
 autodoc_member_order = "bysource"
 autodoc_typehints = "none"  # the signature shows the names; the Parameters say the kinds
