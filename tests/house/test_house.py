@@ -332,31 +332,31 @@ def test_no_example_page_is_left_unrun():
 #: figure's making): every line in a ```sh block is in one list or the other, so a new
 #: command in the documents is either run by a test or listed here on purpose.
 COMMANDS_A_TEST_RUNS = """
-test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --speed-range 5 600
-test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --speed-range 5 600 --wheel S1002 --rail 60E1 --gauge 1676 --flange-back 1600
-test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --speed-range 5 600 --set conicity=0.1648
-test_cli_contact.py: .venv/bin/railsym conicity --wheel EN15302-A --rail EN15302-rail-A --gauge 1435 --flange-back 1360 --inclination 1:20 --amplitudes 1 2 3 4 5 6 7
-test_doc_numbers.py: railsym curving --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --radius 600 --cant-deficiency 75 --speed 100
-test_doc_numbers.py: railsym curving ... --radius 300 --cant-deficiency 75 --speed 70
-test_doc_numbers.py: railsym curving ... --radius 300 --cant-deficiency 75 --speed 70 --two-point
-test_doc_numbers.py: railsym curving ... --radius 1000 --cant-deficiency 75 --speed 100 --two-point
-test_doc_numbers.py: railsym tradeoff --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --vary primary_longitudinal_stiffness=0.3:3x --curve R=600,deficiency=75mm,speed=100 --output out/
-test_doc_numbers.py: railsym tradeoff --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --vary primary_longitudinal_stiffness=0.3:3x --vary primary_lateral_stiffness=0.3:3x --curve R=600,deficiency=75mm,speed=100 --points 16 --output out/
-test_doc_numbers.py: railsym tradeoff --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --vary primary_longitudinal_stiffness=0.3:3x --curve R=600,deficiency=75mm,speed=100 --nonlinear --speed-range 5 1000 --output out/
-test_doc_numbers.py: railsym sensitivity --model icf37 --wheel S1002 --rail 60E1 --gauge 1676 --flange-back 1600 --speed-range 5 600 --parameters primary_longitudinal_stiffness semi_wheelbase
-test_doc_numbers.py: railsym sensitivity --model icf37 --wheel S1002 --rail 60E1 --gauge 1676 --flange-back 1600 --curve R=600,deficiency=75mm,speed=100 --parameters primary_longitudinal_stiffness semi_wheelbase friction creep_longitudinal
-test_doc_numbers.py: .venv/bin/railsym simulate --model icf37 --params icf_gs_loaded_calibrated --speed 450 --duration 10 --kick 5mm --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --output out/below
-test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --params icf_gs_loaded_calibrated --nonlinear --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed-range 5 600 --method excitation --speeds 300 560 --step 10 --kick 5mm
-test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --params icf_gs_loaded_calibrated --nonlinear --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed-range 5 600 --method ramp --speeds 360 100 --kick 5mm
-test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --params icf_gs_loaded_calibrated --nonlinear --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed-range 5 700 --method fold --speeds 450 100 --kick 5mm --ramp-rate 5
-test_doc_numbers.py: .venv/bin/railsym simulate --model icf37 --params icf_gs_loaded_calibrated --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed 450 --kick 5mm --duration 10 --output below
-test_doc_numbers.py: railsym curving --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --radius 300 --cant-deficiency 75 --speed 70 --json --output out/curve-300
-test_tutorial.py: .venv/bin/railsym modes --model my_bogie --speed 100
-test_tutorial.py: .venv/bin/railsym critical-speed --model my_bogie --speed-range 20 500
-test_tutorial.py: .venv/bin/railsym ride --model icf37 --speed 120 --track erri-low
-test_tutorial.py: .venv/bin/railsym conicity --wheel S1002 --rail 60E1 --gauge 1435 --flange-back 1360 --inclination 1:40 --amplitudes 1 2 3 4 6 --output profiles
-test_tutorial.py: .venv/bin/railsym conicity --wheel my_wheel.csv --rail 60E1 --gauge 1435 --output profiles/my_wheel
-test_tutorial.py: .venv/bin/railsym critical-speed --model my_bogie --speed-range 20 500 --wheel S1002 --rail 60E1 --gauge 1435
+docs/test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --speed-range 5 600
+docs/test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --speed-range 5 600 --wheel S1002 --rail 60E1 --gauge 1676 --flange-back 1600
+docs/test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --speed-range 5 600 --set conicity=0.1648
+cli/test_cli_contact.py: .venv/bin/railsym conicity --wheel EN15302-A --rail EN15302-rail-A --gauge 1435 --flange-back 1360 --inclination 1:20 --amplitudes 1 2 3 4 5 6 7
+docs/test_doc_numbers.py: railsym curving --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --radius 600 --cant-deficiency 75 --speed 100
+docs/test_doc_numbers.py: railsym curving ... --radius 300 --cant-deficiency 75 --speed 70
+docs/test_doc_numbers.py: railsym curving ... --radius 300 --cant-deficiency 75 --speed 70 --two-point
+docs/test_doc_numbers.py: railsym curving ... --radius 1000 --cant-deficiency 75 --speed 100 --two-point
+docs/test_doc_numbers.py: railsym tradeoff --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --vary primary_longitudinal_stiffness=0.3:3x --curve R=600,deficiency=75mm,speed=100 --output out/
+docs/test_doc_numbers.py: railsym tradeoff --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --vary primary_longitudinal_stiffness=0.3:3x --vary primary_lateral_stiffness=0.3:3x --curve R=600,deficiency=75mm,speed=100 --points 16 --output out/
+docs/test_doc_numbers.py: railsym tradeoff --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --vary primary_longitudinal_stiffness=0.3:3x --curve R=600,deficiency=75mm,speed=100 --nonlinear --speed-range 5 1000 --output out/
+docs/test_doc_numbers.py: railsym sensitivity --model icf37 --wheel S1002 --rail 60E1 --gauge 1676 --flange-back 1600 --speed-range 5 600 --parameters primary_longitudinal_stiffness semi_wheelbase
+docs/test_doc_numbers.py: railsym sensitivity --model icf37 --wheel S1002 --rail 60E1 --gauge 1676 --flange-back 1600 --curve R=600,deficiency=75mm,speed=100 --parameters primary_longitudinal_stiffness semi_wheelbase friction creep_longitudinal
+docs/test_doc_numbers.py: .venv/bin/railsym simulate --model icf37 --params icf_gs_loaded_calibrated --speed 450 --duration 10 --kick 5mm --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --output out/below
+docs/test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --params icf_gs_loaded_calibrated --nonlinear --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed-range 5 600 --method excitation --speeds 300 560 --step 10 --kick 5mm
+docs/test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --params icf_gs_loaded_calibrated --nonlinear --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed-range 5 600 --method ramp --speeds 360 100 --kick 5mm
+docs/test_doc_numbers.py: .venv/bin/railsym critical-speed --model icf37 --params icf_gs_loaded_calibrated --nonlinear --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed-range 5 700 --method fold --speeds 450 100 --kick 5mm --ramp-rate 5
+docs/test_doc_numbers.py: .venv/bin/railsym simulate --model icf37 --params icf_gs_loaded_calibrated --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --speed 450 --kick 5mm --duration 10 --output below
+docs/test_doc_numbers.py: railsym curving --model icf37 --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --radius 300 --cant-deficiency 75 --speed 70 --json --output out/curve-300
+docs/test_tutorial.py: .venv/bin/railsym modes --model my_bogie --speed 100
+docs/test_tutorial.py: .venv/bin/railsym critical-speed --model my_bogie --speed-range 20 500
+docs/test_tutorial.py: .venv/bin/railsym ride --model icf37 --speed 120 --track erri-low
+docs/test_tutorial.py: .venv/bin/railsym conicity --wheel S1002 --rail 60E1 --gauge 1435 --flange-back 1360 --inclination 1:40 --amplitudes 1 2 3 4 6 --output profiles
+docs/test_tutorial.py: .venv/bin/railsym conicity --wheel my_wheel.csv --rail 60E1 --gauge 1435 --output profiles/my_wheel
+docs/test_tutorial.py: .venv/bin/railsym critical-speed --model my_bogie --speed-range 20 500 --wheel S1002 --rail 60E1 --gauge 1435
 """  # noqa: E501
 COMMANDS_NO_TEST_RUNS = """
 .venv/bin/railsym bifurcation --model icf37 --params icf_gs_loaded_calibrated --wheel S1002 --rail 60E1 --gauge indian-broad --flange-back 1600 --friction 0.4 --points 170 --speed-range 5 700 --output bif
