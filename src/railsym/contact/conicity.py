@@ -82,6 +82,18 @@ class ConicityCurve:
             "equilibrium_shift_mm": self.equilibrium_mm,
         }
 
+    def text(self) -> str:
+        """The conicity table; where the wheels differ, the equilibrium shift the
+        oscillations run about and each one's centre (a symmetric pair's are 0)."""
+        head = f"{'amplitude [mm]':>14} {'Annex B (Klingel)':>18} {'Annex C (regression)':>21}"
+        rows = zip(self.amplitude_mm, self.klingel, self.regression, self.centre_mm, strict=True)
+        if self.equilibrium_mm == 0.0:
+            return "\n".join([head] + [f"{a:>14g} {b:>18.4f} {c:>21.4f}" for a, b, c, _ in rows])
+        return "\n".join([
+            f"equilibrium shift {self.equilibrium_mm:.3f} mm (delta_r = 0; positive towards the "
+            "left rail): each oscillation runs about its centre", f"{head} {'centre [mm]':>12}",
+        ] + [f"{a:>14g} {b:>18.4f} {c:>21.4f} {m:>12.3f}" for a, b, c, m in rows])  # fmt: skip
+
 
 def equivalent_conicity(table: ContactTable, amplitudes_mm=None) -> ConicityCurve:
     """Equivalent conicity of the table's pair at the amplitudes (mm); by default every

@@ -99,6 +99,16 @@ GRAVITY_M_S2 = 9.80665
 #: Cant base b [mm] by the gauge names of railsym.contact.track.GAUGES (module docstring;
 #: the values and their sources are the layout's).
 CANT_BASE_MM = {"standard": STANDARD_GAUGE_CANT_BASE_MM, "indian-broad": BROAD_GAUGE_CANT_BASE_MM}
+#: The gauges [mm] of the names CANT_BASE_MM knows.
+GAUGE_NAMES = {1435.0: "standard", 1676.0: "indian-broad"}
+
+
+def cant_base_of_gauge(gauge):
+    """The cant base [mm] of a gauge (a name of contact.track.GAUGES or mm), or None where
+    none is known."""
+    return CANT_BASE_MM.get(GAUGE_NAMES.get(gauge, gauge) if isinstance(gauge, float) else gauge)
+
+
 #: EN 14363 quasi-static track loading limits [kN] (UNCHECKED: module docstring).
 Y_QST_LIMIT_KN = 60.0
 Q_QST_LIMIT_KN = 145.0

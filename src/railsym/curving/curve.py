@@ -74,6 +74,15 @@ class SteadyCurve:
             )
         return cls(radius_m, cant, speed, direction, cant_base_mm)
 
+    @classmethod
+    def given(cls, *, radius_m, speed, cant_mm=None, deficiency_mm=None, direction="left",
+              cant_base_mm):  # fmt: skip
+        """The curve of its cant, or (`deficiency_mm` given) of its cant deficiency."""
+        if deficiency_mm is None:
+            return cls(radius_m, cant_mm, speed, direction, cant_base_mm)
+        return cls.with_deficiency(radius_m=radius_m, deficiency_mm=deficiency_mm, speed=speed,
+                                   direction=direction, cant_base_mm=cant_base_mm)  # fmt: skip
+
     @property
     def sign(self):
         """+1 for a left curve, -1 for a right one: the inner rail's side along y."""

@@ -32,6 +32,27 @@ from .steady import _check_stations, rigid_track
 RECORD_STEP_M = 0.1
 
 
+#: The straights and transitions of a run through one curve [m] (the curve is as long
+#: as the run needs, CURVE_M at least).
+STRAIGHT_M, TRANSITION_M, CURVE_M = 50.0, 60.0, 50.0
+
+
+def curve_run(nonlinear, *, radius_m, cant_mm, cant_base_mm, direction="left",
+              transition_m=TRANSITION_M, distance_m):  # fmt: skip
+    """The layout of a run `distance_m` long through one curve (straight, transition,
+    the curve, transition, straight; TrackLayout.curve), checked to hold the run."""
+    from .layout import TrackLayout
+
+    behind, ahead = extent(nonlinear)
+    length = distance_m + ahead - behind
+    curve = max(CURVE_M, length - 2 * (STRAIGHT_M + transition_m))
+    layout = TrackLayout.curve(radius_m=radius_m, cant_mm=cant_mm, cant_base_mm=cant_base_mm,
+                               direction=direction, transition_m=transition_m,
+                               straight_m=STRAIGHT_M, curve_m=curve)  # fmt: skip
+    check_run(nonlinear, layout, distance_m=distance_m)
+    return layout
+
+
 def station_offsets(nonlinear):
     """(each curve input's station, each contact's axle station) ahead of x = 0 [m]."""
     return np.asarray(nonlinear.linear.stations(), dtype=float), nonlinear.parts.constants[:, 0]

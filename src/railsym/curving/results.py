@@ -154,6 +154,42 @@ class Curving:
             "notes": list(self.notes),
         }
 
+    def text(self) -> str:
+        """A heading for the curve and per axle one line; the criteria and notes."""
+        c = self.solution.curve
+        head = (f"R {c.radius_m:g} m {c.direction}, cant {c.cant_mm:.0f} mm, "
+                f"{c.speed / KMH:.1f} km/h (deficiency {c.cant_deficiency_mm:.0f} mm), "
+                f"{self.solution.method}")  # fmt: skip
+        if not self.converged:
+            return f"{head}: NOT CONVERGED: {self.solution.reason}"
+        lines = [head]
+        for a in self.axles:
+            text = (f"  {a.name}: shift {a.lateral_shift_mm:+.2f} mm, attack "
+                    f"{a.angle_of_attack_mrad:+.2f} mrad")  # fmt: skip
+            if a.wheels:
+                o, i = a.wheels["outer"], a.wheels["inner"]
+                text += (f", outer Y {o.lateral_force_kn:.1f} kN Q {o.vertical_force_kn:.1f} kN "
+                         f"Y/Q {o.y_over_q:.2f}{' flange' if o.flange_contact else ''}"
+                         f"{_flange_point(o)}, inner Y/Q {i.y_over_q:.2f}, sum Y "
+                         f"{a.sum_y_kn:.1f} kN")  # fmt: skip
+            lines.append(text)
+        for crit in self.criteria:
+            mark = "" if crit.checked else " (limit unchecked)"
+            unit = "" if crit.unit == "1" else f" {crit.unit}"
+            lines.append(f"  {crit.name}: {crit.value:.3g}{unit} against {crit.limit:.3g}: "
+                         f"{'pass' if crit.passed else 'FAIL'}{mark}")  # fmt: skip
+        return "\n".join(lines + [f"  note: {n}" for n in self.notes])
+
+
+def _flange_point(wheel):
+    """' (flange point Y .. Q ..)' of a two-point wheel whose flange carries load."""
+    flange = wheel.points.get("flange")
+    if flange is None or not flange.vertical_force_kn > 0:
+        return ""
+    return (f" (flange point Y {flange.lateral_force_kn:.1f} kN Q "
+            f"{flange.vertical_force_kn:.1f} kN at {np.degrees(flange.contact_angle_rad):.0f} "
+            "deg)")  # fmt: skip
+
 
 def _criterion_dict(c):
     return {

@@ -48,6 +48,13 @@ from .curve import CurveInputs, SteadyCurve
 FORCE_TOLERANCE = 1e-7
 STEP_TOLERANCE = 1e-10
 MAX_ITERATIONS = 16
+#: At most this many curves in one sweep (each a Newton continuation: ~0.05-1 s).
+MAX_CURVES = 50
+#: Default width [mm] the contact table is smoothed over in curving: it lets Newton pass
+#: S1002/60E1's contact-point jump between tread and flange root (at 0.1 mm the 700 m
+#: point of the README's sweep stops at that jump; 0.5 mm moves the 600 m results by
+#: under 1 %: docs/curving.md).
+CONTACT_SMOOTHING_MM = 0.5
 #: Newton steps a solve may take that do not lower the norm (a kink) before it gives up.
 MAX_RISES = 3
 #: How far such a step may raise the norm: beyond, the iterate is leaving, not crossing

@@ -155,10 +155,30 @@ class ModeSensitivity:
     def measure(self):
         return "damping ratio" if self.oscillatory else "decay-rate elasticity"
 
+    def as_dict(self, names):
+        def each(values):
+            return dict(zip(names, values.tolist(), strict=True))
+
+        return {"damping_ratio_per_relative_change": each(self.damping),
+                "frequency_elasticity": each(self.frequency),
+                "real_part_elasticity": each(self.rate)}  # fmt: skip
+
     def top(self, names, count=3):
         values = self.damping if self.oscillatory else self.rate
         order = np.argsort(-np.abs(values))[:count]
         return [(names[k], float(values[k])) for k in order]
+
+
+def sensitivities_text(pairs, found, names) -> str:
+    """What moves each of the modes `pairs` most ({id(mode): ModeSensitivity} `found`)."""
+    lines = ["", "what moves each mode most, exact derivatives: an oscillatory mode's damping "
+             "ratio (change of zeta for +100 % of the parameter), an aperiodic mode's decay "
+             "rate (its elasticity: % change per % of the parameter):"]  # fmt: skip
+    for k, m in enumerate(pairs, start=1):
+        s = found[id(m)]
+        top = ", ".join(f"{n} {v:+.3g}" for n, v in s.top(names))
+        lines.append(f"{k:>3} {m.name} ({s.measure}): {top}")
+    return "\n".join(lines)
 
 
 def mode_sensitivities(vehicle, speed, modes):

@@ -14,6 +14,7 @@ from itertools import repeat
 
 import numpy as np
 
+from ..units import KMH
 from ..vehicle.spectrum import Kind, Spectrum, Stability
 from .naming import Namer, roll_centre, unique
 
@@ -162,6 +163,31 @@ class ModalResult:
             "undamped_modes": len(self.undamped),
             "modes": [m.as_dict() for m in self.modes],
         }
+
+    def text(self, vehicle) -> str:
+        """The table of modes at this speed of `vehicle` (the one solved), a line a mode."""
+        pairs, oscillatory = self.pairs, self.complex_pairs
+        lines = [
+            f"{vehicle.title}; parameter set {vehicle.parameter_set}; {self.speed / KMH:g} km/h "
+            f"(linear model, {vehicle.model.backend} assembly)",
+            f"{len(self.modes)} eigenvalues: {len(pairs)} modes ({oscillatory} oscillatory, "
+            f"each a complex conjugate pair listed once with Im >= 0; "
+            f"{len(pairs) - oscillatory} aperiodic), {len(self.unstable)} unstable, "
+            f"{len(self.undamped)} undamped",
+            f"{'#':>3} {'Re [1/s]':>12} {'Im [rad/s]':>12} {'f_d [Hz]':>9} {'zeta [-]':>9}"
+            f" {'body %':>6}  mode",
+        ]
+        for k, m in enumerate(pairs, start=1):
+            flag = "" if m.stability.value == "stable" else f"  {m.verdict().upper()}"
+            lines.append(
+                f"{k:>3} {m.eigenvalue.real:>12.4f} {m.eigenvalue.imag:>12.4f} "
+                f"{m.frequency_hz:>9.4f} {m.damping_ratio:>9.4f} {100 * m.car_body_share:>6.1f}"
+                f"  {m.described}{flag}"
+            )
+        if self.undamped:
+            lines.append("undamped modes are neutrally stable (no damping acts on them): add "
+                         "damping, or they are not a stability result")  # fmt: skip
+        return "\n".join(lines)
 
 
 def modes(vehicle, speed) -> ModalResult:

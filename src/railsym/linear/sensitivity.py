@@ -67,6 +67,15 @@ class Elasticity:
         }
 
 
+def elasticity_table(rows) -> list:
+    """A line per elasticity: parameter, value, unit, elasticity and note."""
+    lines = [f"{'parameter':<44} {'value':>12} {'unit':<8} {'elasticity [-]':>14}  note"]
+    for r in rows:
+        e = "-" if r.elasticity is None else f"{r.elasticity:+.4f}"
+        lines.append(f"{r.parameter:<44} {r.value:>12.5g} {r.unit:<8} {e:>14}  {r.note}")
+    return lines
+
+
 @dataclass
 class SensitivityResult:
     model: str
@@ -83,6 +92,13 @@ class SensitivityResult:
         if self.method == "exact":
             return "exact (eigenvalue derivatives at the crossing)"
         return f"central differences of +-{100 * self.step:g} %"
+
+    def text(self) -> str:
+        """The ranked table of elasticities."""
+        speed = "none" if self.critical_speed is None else f"{self.critical_speed / KMH:.1f}"
+        lines = [f"linear critical speed {speed} km/h; elasticity (dVc/Vc)/(dp/p), "
+                 f"{self.method_text()}:"]  # fmt: skip
+        return "\n".join(lines + elasticity_table(self.rows))
 
     def as_dict(self):
         return {
@@ -221,6 +237,24 @@ class Sweep:
     rows: list
     note: str = ""  # what else the rows depend on (an amplitude sweep: the profiles)
 
+    def text(self) -> str:
+        """One line a row: the value (with its equivalent conicity in an amplitude sweep),
+        the linear critical speed, the mode and any stable window above it."""
+        conicity = self.parameter == "amplitude"
+        head = f"{self.parameter} [{self.unit}]"
+        lines = [self.note] if self.note else []
+        lines.append(f"{head:>14} " + ("conicity " if conicity else "")
+                     + "  linear critical speed [km/h]   mode")  # fmt: skip
+        for r in self.rows:
+            v = r["linear_critical_speed_km_h"]
+            shown = ("unstable at start" if r["unstable_at_start"]
+                     else ("none in range" if v is None else f"{v:.1f}"))  # fmt: skip
+            value = f"{r['value']:>14.6g} " + (
+                f"{r['equivalent_conicity']:>9.4f}" if conicity else "")  # fmt: skip
+            windows = f"; {r['windows']}" if r["windows"] else ""
+            lines.append(f"{value}   {shown:>26}   {r['mode'] or ''}{windows}")
+        return "\n".join(lines)
+
     def as_dict(self):
         return {
             "model": self.model,
@@ -230,6 +264,11 @@ class Sweep:
             "rows": self.rows,
             "note": self.note,
         }
+
+
+def percent_values(base, percent, count=9):
+    """`count` values from -`percent` % to +`percent` % of `base`."""
+    return list(base * np.linspace(1 - percent / 100, 1 + percent / 100, count))
 
 
 def sweep(vehicle, name, values, *, speed_range=SPEED_RANGE, progress=None) -> Sweep:

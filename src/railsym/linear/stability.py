@@ -196,6 +196,47 @@ class CriticalSpeed:
             for i in self.intervals
         )
 
+    def verdict_text(self, *, contact=None) -> str:
+        """The linear critical speed and the mode that loses stability first, in words; on
+        profiles (a LinearContact), what the contact is linearised at (the nonlinear
+        analyses' linear critical speed is another one, at zero amplitude)."""
+        label = "linear critical speed" + ("" if contact is None else f" ({contact.linearised()})")
+        if self.unstable_at_start:
+            lines = [f"{label}: none: unstable already at {self.speed_range[0] / KMH:g} km/h "
+                     "(the lowest speed examined)"]  # fmt: skip
+        else:
+            speed = self.critical_speed
+            lines = [f"{label}: " + ("none" if speed is None else f"{speed / KMH:.1f} km/h")]
+        mode = self.mode
+        if mode is not None:
+            what = (f"hunting, a Hopf point ({mode.hunting_kind} hunting)" if mode.oscillatory
+                    else "divergence, a static instability")  # fmt: skip
+            lines.append(f"  mode: {mode.name}: {what}, {mode.frequency_hz:.2f} Hz")
+        return "\n".join(lines)
+
+    def text(self, *, title=None, contact=None) -> str:
+        """The verdict over the range as railsym critical-speed prints it (`title`: the
+        vehicle's, default the model's name; `contact` as verdict_text)."""
+        low, high = (v / KMH for v in self.speed_range)
+        lines = [f"{title or self.model}; parameter set {self.parameter_set}; {low:g}-{high:g} "
+                 "km/h (linear model)", f"status: {self.status}",
+                 self.verdict_text(contact=contact)]  # fmt: skip
+        lines += [f"  {i.text()}" for i in self.intervals]
+        lines += [f"{kind} hunting: {self.kind_text(kind)}" for kind in ("primary", "secondary")]
+        spans = ", ".join(f"{i.low / KMH:.1f}-{i.high / KMH:.1f} km/h"
+                          + (f" ({i.modes[0].name})" if i.modes else "")
+                          for i in self.threshold_intervals)  # fmt: skip
+        lines.append("least damping ratio (lateral modes below 20 Hz) below "
+                     f"{self.damping_threshold:g}: {spans or 'nowhere in range'}")  # fmt: skip
+        if self.undamped:
+            names = ", ".join(f"{m.name} ({m.frequency_hz:.2f} Hz)" for m in self.undamped)
+            lines.append(f"undamped modes: {names}: add damping, or these are not a stability "
+                         "result")  # fmt: skip
+        lines += [f"  crossing at {c.speed / KMH:.1f} km/h: {c.mode.name} ({c.instability}) "
+                  f"{'becomes unstable' if c.onset else 'becomes stable again'}"
+                  for c in self.crossings]  # fmt: skip
+        return "\n".join(lines)
+
     def as_dict(self):
         def kmh(v):
             return None if v is None else round(v / KMH, 2)

@@ -58,7 +58,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..contract import Group
-from ..errors import InputError, ParameterError
+from ..errors import InputError, ParameterError, RailsymError
 from ..units import KMH
 from .results import axles, histories
 
@@ -320,6 +320,15 @@ def _carried(group):
     """Whether a body linked to a bogie frame belongs to its bogie (not the car body, not
     another frame, not the ground)."""
     return group is not None and group not in (Group.CAR_BODY, Group.BOGIE_FRAME)
+
+
+def assessment_dict(sim, *, columns=None, frequency_hz=None) -> dict:
+    """The run's assessment as a dict; where it cannot be made (a run shorter than one
+    window, a model without static wheel loads), why not."""
+    try:
+        return assess(sim, columns=columns, frequency_hz=frequency_hz).as_dict()
+    except RailsymError as exc:
+        return {"assessed": False, "reason": str(exc)}
 
 
 def assess(sim, *, columns=None, frequency_hz=None, alpha=PASSENGER_ALPHA) -> Assessment:

@@ -36,6 +36,9 @@ MAX_RECORD_SAMPLES = 10_000_000
 SPEED_BOUNDS = (1.0 * KMH, 600.0 * KMH)
 MAX_DURATION_S = 3600.0
 MAX_KICK_M = 0.05
+#: A run's defaults (the report's simulation section takes them too): 8 s (tens of
+#: hunting cycles at 1-10 Hz), a 1 mm kick of the leading wheelset.
+DURATION_S, KICK_M = 8.0, 1e-3
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,22 @@ from .parts import Parts
 #: Table values the linear model takes from the profiles: its conicity (half the slope
 #: of delta_r at y = 0), rolling radius and contact half-distance.
 NOMINAL = ("conicity", "rolling_radius", "contact_half_distance")
+#: Default creep law: the saturating law whose parameters need nothing but mu; its
+#: default friction a dry rail's adhesion between Polach's wet (0.30) and dry (0.55)
+#: sets (Wear 258 (2005) 992-1000; railsym.contact.creep_laws).
+CREEP_LAW, FRICTION = "shen-hedrick-elkins", 0.4
+#: Default profiles where only one of wheel and rail is given.
+WHEEL, RAIL = "S1002", "60E1"
+
+
+def creep_settings(creep, friction=None, surface=None):
+    """(law, friction, surface) with the defaults filled in: the linear law takes no
+    friction, Polach's its surface set (dry), a saturating law FRICTION."""
+    if creep == "linear":
+        return "linear", None, None
+    if creep == "polach":
+        return "polach", friction, surface or "dry"
+    return creep, friction or FRICTION, None
 
 
 def law_of(creep, friction=None, surface=None) -> CreepLaw:

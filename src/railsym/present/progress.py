@@ -8,6 +8,8 @@ import sys
 import time
 from contextlib import contextmanager
 
+from ..units import KMH
+
 
 @contextmanager
 def bar(total, description, *, quiet=False):
@@ -29,6 +31,12 @@ LINES_FROM_S = 10.0
 LINES_PER_RUN = 20
 #: The estimate comes from the time of the first this many steps.
 ESTIMATE_AFTER = 2
+
+
+def orbit_text(orbit):
+    """Where a branch got to: the orbit's speed, amplitude and stability."""
+    stability = "stable" if orbit.stable else "unstable"
+    return f"{orbit.speed / KMH:.1f} km/h, {orbit.amplitude * 1e3:.3f} mm, {stability}"
 
 
 @contextmanager

@@ -10,6 +10,7 @@ import io
 import numpy as np
 
 from ..errors import InputError
+from ..units import KMH
 from .figures import pyplot
 from .tables import csv_text
 
@@ -194,3 +195,98 @@ def curving_figure(sim, columns):
             ax.axvline(s[-1], color="C3", ls=":", lw=1)
     fig.suptitle(_title(sim), fontsize=9)
     return fig
+
+
+# -- a run's summary (railsym.nonlinear.results.summary) in words -----------------------
+
+
+def summary_text(summary, *, seconds) -> str:
+    """One run: where and how it ran (`seconds` the run took), each axle's amplitude,
+    what its kick did, the EN 14363 verdict and the files written."""
+    kmh = summary["speed_km_h"]
+    speed = f"{kmh[0]:g} km/h" if kmh[0] == kmh[1] else f"{kmh[0]:g} to {kmh[1]:g} km/h"
+    lines = [
+        f"{summary['model']} at {speed}, {summary['contact']}, {summary['creep_law']} "
+        f"creep, {summary['duration_s']:.2f} s simulated in {seconds:.2f} s",
+        f"{'axle':<28} lateral amplitude [mm] (last {summary['amplitude_window_s']} s)",
+    ]
+    lines += [f"{w['axle']:<28} {w['lateral_amplitude_mm']:.3g}" for w in summary["wheelsets"]]
+    kick = summary["kick"]
+    size = "" if kick["kick_mm"] is None else f"{kick['kick_mm']:g} mm "
+    outcome = "" if kick["outcome"] is None else f"{kick['outcome']}: "
+    lines.append(f"{size}kick: {outcome}{kick['meaning']}")
+    return "\n".join(lines + assessment_lines(summary["en14363"]) + summary["files"])
+
+
+def assessment_lines(found) -> list:
+    """The EN 14363 block of a run's summary: a line per wheelset and bogie frame."""
+    if not found["assessed"]:
+        return [f"EN 14363 stability: not assessed ({found['reason']})"]
+    band = found["filter"]
+    lines = [f"EN 14363 stability of this run: rms over {found['window_m']:g} m windows every "
+             f"{found['step_m']:g} m, band-pass {band['low_hz']:.2f}-{band['high_hz']:.2f} Hz "
+             f"about f0 = {band['f0_hz']:.2f} Hz: {'passes' if found['passes'] else 'FAILS'}",
+             f"{'':<28} {'rms max':>8} {'':<5} {'limit':>8} {'':<5} {'ratio':>6} verdict  "
+             "worst window"]  # fmt: skip
+    rows = [(w["axle"], w["sum_Y_rms_max_kN"], w["limit_kN"], "kN", w) for w in found["wheelsets"]]
+    rows += [(b["frame"], b["acceleration_rms_max_m_s2"], b["limit_m_s2"], "m/s^2", b)
+             for b in found["bogie_frames"]]  # fmt: skip
+    for name, value, limit, unit, row in rows:
+        verdict = "passes" if row["passes"] else "FAILS"
+        value_text, limit_text, ratio_text = deciding_digits(value, limit)
+        lines.append(f"{name:<28} {value_text:>8} {unit:<5} {limit_text:>8} {unit:<5} "
+                     f"{ratio_text:>6} {verdict:<8} from {row['worst_window_start_m']:g} m "
+                     f"({row['worst_window_speed_km_h']:.4g} km/h)")  # fmt: skip
+    return lines
+
+
+def deciding_digits(value, limit):
+    """(value, limit, value / limit) as text with the digits that tell them apart: three
+    significant digits, more where those would print a value over its limit as equal."""
+    for digits in range(3, 10):
+        shown = f"{value:.{digits}g}", f"{limit:.{digits}g}"
+        if value == limit or shown[0] != shown[1]:
+            break
+    ratio = value / limit
+    for places in range(3, 10):
+        if value == limit or f"{ratio:.{places}f}" != f"{1:.{places}f}":
+            break
+    return (*shown, f"{ratio:.{places}f}")
+
+
+def speeds_text(summaries) -> str:
+    """Runs at several speeds: one line per speed, then each run's files."""
+    first = summaries[0]
+    lines = [f"{first['model']}, {first['contact']}, {first['creep_law']} creep, EN 14363 "
+             "stability (the largest rms of any wheelset's sum Y and any bogie frame's lateral "
+             "acceleration, over its limit)",
+             f"{'speed [km/h]':>12} {'amplitude [mm]':>14} {'sum Y rms/limit [kN]':>21} "
+             f"{'bogie acc rms/limit [m/s^2]':>28}  verdict"]  # fmt: skip
+    for s in summaries:
+        amplitude = max(w["lateral_amplitude_mm"] for w in s["wheelsets"])
+        lines.append(f"{s['speed_km_h'][0]:>12g} {amplitude:>14.3g} {_worst(s['en14363'])}")
+    return "\n".join(lines + [f for s in summaries for f in s["files"]])
+
+
+def _worst(found):
+    """'rms/limit rms/limit verdict' of the worst wheelset and bogie frame of a run."""
+    if not found["assessed"]:
+        return f"not assessed ({found['reason']})"
+    cells = []
+    for rows, key, limit in (
+        (found["wheelsets"], "sum_Y_rms_max_kN", "limit_kN"),
+        (found["bogie_frames"], "acceleration_rms_max_m_s2", "limit_m_s2"),
+    ):
+        worst = max(rows, key=lambda r: r["ratio"], default=None)
+        cells.append("-" if worst is None else f"{worst[key]:.3g}/{worst[limit]:.3g}")
+    verdict = "passes" if found["passes"] else "FAILS"
+    return f"{cells[0]:>21} {cells[1]:>28}  {verdict}"  # fmt: skip
+
+
+def divergence_text(sim) -> str:
+    """Where and how a diverged run ended ('' for a run that did not)."""
+    e = sim.event
+    if e is None:
+        return ""
+    return (f"railsym: diverged at t = {e.time:.3f} s ({sim.speed.at(e.time) / KMH:.4g} km/h): "
+            f"{e.kind} of {e.contact} ({e.detail})")  # fmt: skip

@@ -17,7 +17,7 @@ from .figures import pyplot
 
 def value_text(row, units):
     """The design's parameter values, short: 'primary_longitudinal_stiffness 3e+06 N/m'."""
-    return ", ".join(f"{n} {v:.3g} {units.get(n, '')}".rstrip() for n, v in row.values.items())
+    return row.values_text(units)
 
 
 def figure(found, *, units, title):

@@ -293,6 +293,13 @@ class RideResult:
             for d, direction in enumerate(DIRECTIONS):
                 yield p, direction, self.rms[k, d], self.iso[k, d], self.sperling[k, d]
 
+    def text(self, vehicle, track) -> str:
+        """The ride at this speed of `vehicle` on `track` (a spectrum): a line a point and
+        direction."""
+        head = (f"{vehicle.title}; parameter set {vehicle.parameter_set}; {self.speed / KMH:g} "
+                f"km/h on {track.title} (linear model, straight track)")  # fmt: skip
+        return "\n".join([head, *self.table_lines()])
+
     def table_lines(self):
         band = f"{self.f_hz[0]:g}-{self.f_hz[-1]:g} Hz"
         lines = [
@@ -351,6 +358,15 @@ class RideAgainstSpeed:
     def speeds_refused(self):
         return [e.speed for e in self.unstable]
 
+    def text(self, vehicle, track) -> str:
+        """The ride indices a line a speed, point and direction."""
+        lines = [f"{vehicle.title}; parameter set {vehicle.parameter_set}; track {track.title}",
+                 f"{'speed [km/h]':>12}  {'point':<20} {'direction':<9} {'aw [m/s^2]':>11} "
+                 f"{'Wz':>6}"]  # fmt: skip
+        lines += [f"{r.speed / KMH:>12.1f}  {p.name:<20} {direction:<9} {iso:>11.4f} {wz:>6.2f}"
+                  for r in self.results for p, direction, _, iso, wz in r.rows()]  # fmt: skip
+        return "\n".join(lines)
+
     def refusal_text(self) -> str:
         """One line naming the unstable speeds and the least stable mode at the first."""
         if not self.unstable:
@@ -370,6 +386,12 @@ class RideAgainstSpeed:
                 for e in self.unstable
             ],
         }
+
+
+def speed_steps(low, high, step):
+    """The speeds [m/s] from `low` to `high` by `step`, `high` the last."""
+    inside = np.arange(low, high, step)  # `high` may round just above a step
+    return np.append(inside[inside < high * (1 - 1e-9)], high)
 
 
 def ride_against_speed(vehicle, speeds, track, **options) -> RideAgainstSpeed:

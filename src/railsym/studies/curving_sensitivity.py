@@ -104,6 +104,19 @@ class CurvingSensitivity:
     objectives: dict  # name -> ObjectiveSensitivity
     seconds: float  # the sensitivity after the solve
 
+    def text(self, objective, *, contact_words) -> str:
+        """One objective's value and its ranked elasticities (the contact in words)."""
+        from ..linear.sensitivity import elasticity_table
+
+        found = self.objectives[objective]
+        lines = [f"{curve_words(self.curve)}; {contact_words}",
+                 f"{found.words} {found.value:.4g} {found.unit} at {found.at}"]  # fmt: skip
+        if found.note:
+            lines.append(f"note: {found.note}")
+        lines.append(f"elasticity d ln({found.objective})/d ln(p), {self.method}; "
+                     f"{self.seconds * 1e3:.0f} ms after the solve:")  # fmt: skip
+        return "\n".join(lines + elasticity_table(found.rows))
+
     def as_dict(self, objective=None):
         chosen = [objective] if objective else list(self.objectives)
         return {

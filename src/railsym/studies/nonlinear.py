@@ -126,8 +126,27 @@ def row(case, name, value):
     return empty | found.as_dict() | {"seconds": time.perf_counter() - start}
 
 
-#: The rows of a nonlinear sweep, in the linear sweep's container (the same fields).
-NonlinearSweep = Sweep
+class NonlinearSweep(Sweep):
+    """The rows of a nonlinear sweep, in the linear sweep's container (the same fields)."""
+
+    def text(self) -> str:
+        head = f"{self.parameter} [{self.unit}]   linear   Hopf [km/h] (kind)   nonlinear [km/h]"
+        return "\n".join([self.note, head, *map(_row_text, self.rows)])
+
+
+def _row_text(r):
+    if r["error"]:
+        return f"{r['value']:>12.6g}   {r['error']}"
+    nonlinear = r["nonlinear_critical_speed_km_h"]
+    if nonlinear is not None:
+        shown = f"{nonlinear:.1f}"
+    elif r["partial"]:
+        bound = r["nonlinear_critical_speed_bound_km_h"]
+        shown = "none (partial" + ("" if bound is None else f"; at most {bound:.1f}") + ")"
+    else:
+        shown = "none on the branch followed"
+    return (f"{r['value']:>12.6g}   {r['linear_critical_speed_zero_amplitude_km_h']:6.1f}   "
+            f"{r['hopf_speed_km_h']:6.1f} ({r['hopf']})   {shown}")  # fmt: skip
 
 
 def nonlinear_sweep(case, name, values, *, workers=None, scheduler=None, progress=None):

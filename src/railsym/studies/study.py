@@ -35,6 +35,8 @@ from .tables import FORMATS, LINEAR_COLUMNS, open_table, read_column, require_py
 
 #: A design larger than this is refused: its size is a typing mistake, not a study.
 MAX_ROWS = 1_000_000
+#: Rows per written chunk of a study, and the least of a nonlinear one.
+LINEAR_CHUNK, NONLINEAR_CHUNK = 50, 4
 
 
 @dataclass
@@ -198,6 +200,18 @@ def lowest(path, evaluate) -> dict:
         "rows_stating_it": len(stated),
         "rows": len(values),
     }
+
+
+def run_text(path, rows, done, least, *, nonlinear=False) -> str:
+    """A study run in words: its table, rows run now and already there, the lowest
+    critical speed (the nonlinear one with `nonlinear`) and its row."""
+    what = "nonlinear critical speed" if nonlinear else "linear critical speed"
+    lines = [f"{path}: {rows} rows ({done} run now, {rows - done} already there)"]
+    if least["lowest_km_h"] is None:
+        return "\n".join([*lines, f"no row states a {what} (see each row's status)"])
+    return "\n".join([*lines, f"lowest {what}: {least['lowest_km_h']:.1f} km/h, row "
+                       f"{least['lowest_row']} ({least['rows_stating_it']} of {least['rows']} "
+                       "rows state one)"])  # fmt: skip
 
 
 @contextmanager

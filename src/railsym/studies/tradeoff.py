@@ -104,6 +104,10 @@ def curve_words(c):
     )
 
 
+def curve_short(c):
+    return f"R {c.radius_m:g} m, cant {c.cant_mm:.0f} mm, {c.speed / KMH:g} km/h"
+
+
 def curve_objectives(result) -> CurveObjectives:
     """The objectives of a Curving answer (railsym.curving.results.curving_result)."""
     curve = result.solution.curve
@@ -231,6 +235,22 @@ class Design:
         }
         return out if self.fold is None else out | {"fold": self.fold}
 
+    def values_text(self, units):
+        """The design's parameter values, short: 'primary_longitudinal_stiffness 3e+06 N/m'."""
+        return ", ".join(f"{n} {v:.3g} {units.get(n, '')}".rstrip() for n, v in self.values.items())
+
+    def worst_text(self):
+        """Each curving measure's worst over the curves, where every curve states it."""
+        measures = (("attack_mrad", "attack", ".2f", " mrad"),
+                    ("t_gamma_n", "T gamma", ".0f", " N"), ("y_over_q", "|Y/Q|", ".2f", ""),
+                    ("sum_y_kn", "|sum Y|", ".1f", " kN"))  # fmt: skip
+        words = []
+        for field_name, name, digits, unit in measures:
+            values = [getattr(c, field_name) for c in self.curves]
+            if all(v is not None for v in values):
+                words.append(f"{name} {max(values):{digits}}{unit}")
+        return ", ".join(words + ["flange contact"] * any(c.flange_contact for c in self.curves))
+
 
 @dataclass(frozen=True)
 class Tradeoff:
@@ -277,6 +297,29 @@ class Tradeoff:
             and r.objective <= value
             and (r.critical_speed_km_h > speed or r.objective < value)
         ]
+
+    def text(self, units) -> str:
+        """The front, the current set and where it lies (`units` {parameter: unit})."""
+        _, words, unit = OBJECTIVES[self.objective]
+        lines = [f"{self.method} curving; objective: {words} [{unit}] (lower), "
+                 f"{self.critical_words} (higher); front: {len(self.front)} of {len(self.rows)} "
+                 "designs"]  # fmt: skip
+        if self.fold is not None:
+            lines.append(f"nonlinear critical speed on {self.fold['contact_words']}")
+        for r in self.front:
+            mark = "  <- current set" if r.current else ""
+            lines.append(f"  {r.values_text(units)}: {r.critical_speed_km_h:.1f} km/h, "
+                         f"{r.objective:.3g} {unit} ({r.worst_text()}){mark}")  # fmt: skip
+        current = self.current
+        if current.missing:
+            lines.append(f"current set: {current.missing}")
+        elif current.dominated:
+            lines.append(f"current set ({current.critical_speed_km_h:.1f} km/h, "
+                         f"{current.objective:.3g} {unit}): dominated by "
+                         f"{len(self.dominating(current))} designs")  # fmt: skip
+        else:
+            lines.append("current set: on the front")
+        return "\n".join(lines + [f"note: {n}" for n in self.notes])
 
     def as_dict(self):
         field, words, unit = OBJECTIVES[self.objective]
