@@ -295,7 +295,7 @@ def test_a_kick_that_dies_out_says_it_is_a_verdict_on_that_kick(tmp_path, capsys
 
 
 def test_an_en14363_row_prints_the_digits_that_decide():
-    from railsym.cli.simulate import deciding_digits
+    from railsym.present.simulation import deciding_digits
 
     assert deciding_digits(24.7012, 24.7) == ("24.701", "24.7", "1.00005")
     assert deciding_digits(36.3, 24.7) == ("36.3", "24.7", "1.470")

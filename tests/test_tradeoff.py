@@ -231,10 +231,17 @@ def test_the_command_says_where_the_current_set_lies(capsys, tmp_path):
 
 
 def test_the_objectives_the_command_offers_are_the_librarys():
-    from railsym.cli.tradeoff import MAX_POINTS, OBJECTIVE_NAMES
+    import argparse
+
+    from railsym.cli import build_parser
     from railsym.studies.tradeoff import MAX_DESIGNS, OBJECTIVES
 
-    assert OBJECTIVE_NAMES == tuple(OBJECTIVES) and MAX_POINTS == MAX_DESIGNS
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    options = sub.choices["tradeoff"]._option_string_actions
+    assert tuple(options["--objective"].choices) == tuple(OBJECTIVES)
+    options["--points"].type(str(MAX_DESIGNS))
+    with pytest.raises(argparse.ArgumentTypeError, match=f"between 2 and {MAX_DESIGNS}"):
+        options["--points"].type(str(MAX_DESIGNS + 1))
 
 
 @pytest.mark.parametrize(

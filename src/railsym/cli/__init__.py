@@ -1,7 +1,8 @@
 """railsym command line: argument handling and printing only; the analysis is in the
-library. Speeds are km/h here (m/s in the Python API). One module a command group
-(models, stability, ride, simulate, studies, report, view, contact), each declaring its
-options (of the kinds in cli.options) beside its handlers.
+library, and the results say themselves (their text() and as_dict()). Speeds are km/h
+here (m/s in the Python API). One module a command group (models, stability, ride,
+simulate, studies, report, view, contact, ...), each composing its options from the one
+registry (cli.registry, of the kinds in cli.options).
 
 Exit status: 0 success, 2 usage or input error, 1 analysis failure, 130 interrupted.
 """
@@ -99,6 +100,7 @@ def build_parser():
         tradeoff,
         view,
     )
+    from .registry import declare
 
     parser = Parser(
         prog="railsym",
@@ -111,7 +113,9 @@ def build_parser():
         dest="command", required=True, metavar="COMMAND", parser_class=Parser
     )
 
-    def command(name, help_text, handler):
+    def command(name, help_text, handler, options="", **defaults):
+        """A command and its options (cli.registry.declare: names and groups of the
+        registry, `defaults` by option name)."""
         p = sub.add_parser(
             name,
             help=help_text,
@@ -122,7 +126,7 @@ def build_parser():
         p.add_argument("--json", action="store_true", help="machine-readable output")
         _global_options(p, default=argparse.SUPPRESS)
         p.set_defaults(handler=handler)
-        return p
+        declare(p, options, **defaults)
 
     groups = (models, stability, studies, ride, simulate, bifurcation, curving, tradeoff, report)
     groups += (view,)
@@ -143,7 +147,7 @@ def main(argv=None) -> int:
         return exc.code
     warnings.formatwarning = _one_line_warning
     try:
-        return args.handler(args)
+        return args.handler(args) or 0
     except AnalysisError as exc:
         return _fail(args, exc, f"railsym: analysis failed: {exc}", 1)
     except RailsymError as exc:

@@ -1,15 +1,14 @@
-"""What every command group shares: the analysis options, the speed range, the output
-folder, loading the vehicle (every model-dependent check), the dry run and printing."""
+"""What every command group shares: loading the vehicle and its contact from the options
+(every model-dependent check, said with the options' names), the output folder, the dry
+run and printing a result."""
 
 from __future__ import annotations
 
 import json
-import sys
 from contextlib import contextmanager
 
 from ..errors import InputError
-from ..units import KMH
-from .options import SpeedRange, add, given
+from .options import given
 
 #: The options of the contact from profiles; all but --wheel and --rail need those two.
 PROFILE_OPTIONS = ("--gauge", "--flange-back", "--inclination", "--amplitude", "--conicity-method",
@@ -51,78 +50,6 @@ def options_named(**renamed):
         raise type(exc)(exc.worded(subject)) from None
 
 
-def analysis_options(parser):
-    add(parser, "--model", kind="name", default="icf37", help="model name (see 'railsym models')")
-    add(
-        parser,
-        "--params",
-        kind="parameter_set",
-        help="TOML parameter set for the model, or the name of a bundled set (default: the "
-        "model's default set)",
-    )
-    add(
-        parser,
-        "--set",
-        kind="assignment",
-        dest="overrides",
-        action="append",
-        default=[],
-        help="override one parameter, e.g. 'conicity=0.2' or 'primary_lateral_stiffness=5 "
-        "MN/m' (repeatable)",
-    )
-    add(
-        parser,
-        "--scale",
-        kind="scale",
-        action="append",
-        default=[],
-        help="scale every parameter matching a name or pattern, e.g. "
-        "'primary_lateral_damping=-25%%' or 'primary_*_stiffness=1.2' (repeatable; applied "
-        "after every --set, whatever the order on the line)",
-    )
-    add(
-        parser,
-        "--backend",
-        choices=("auto", "c", "numpy"),
-        default="auto",
-        metavar="{auto,c,numpy}",
-        help="matrix assembly: compiled C (auto: when a compiler exists) or NumPy",
-    )
-    profile_options(parser)
-
-
-def profile_options(parser, *, amplitude=True, method=True):
-    """The contact from wheel and rail profiles: with --wheel and --rail the conicity, the
-    contact angle and its slope, the rail curvature depth, rolling radius and contact
-    half-distance come from the contact tables (railsym.contact.quasilinear)."""
-    add(parser, "--wheel", kind="profile", help="wheel profile: built-in name (S1002, "
-        "EN15302-A, cone-1:40, ...) or file (CSV/two columns y z in mm, .prw)")  # fmt: skip
-    add(parser, "--rail", kind="profile", help="rail profile: built-in name (60E1, "
-        "EN15302-rail-A) or file (CSV/two columns, .prr)")  # fmt: skip
-    add(parser, "--gauge", kind="gauge", help="track gauge with profiles: standard (1435 "
-        "mm), indian-broad (1676), metre (1000) or mm; required with --wheel/--rail")  # fmt: skip
-    add(parser, "--flange-back", kind="flange_back", help="flange-back distance [mm] "
-        "(default: the gauge's nominal one, 1360 at 1435 mm, 1600 at 1676 mm)")  # fmt: skip
-    add(parser, "--inclination", kind="inclination", default="1:40", help="rail "
-        "inclination: 1:40 (default), 1:20, none or a tangent")  # fmt: skip
-    add(parser, "--wheel-right", kind="profile", help="the right wheel's profile where it "
-        "is not --wheel's (EN 15302 Annex E9: A on one wheel, B on the other)")  # fmt: skip
-    add(parser, "--rolling-radius", kind="rolling_radius", help="the wheels' nominal "
-        "rolling radius at the tape circle [mm] (default 460, EN 15302's 920 mm wheels); "
-        "the left wheel's with --rolling-radius-right")  # fmt: skip
-    add(parser, "--rolling-radius-right", kind="rolling_radius", help="the right wheel's "
-        "nominal rolling radius [mm] where it is not the left one's (EN 15302 Annex "
-        "E5-E8: one wheel of 918 mm)")  # fmt: skip
-    if amplitude:
-        add(parser, "--amplitude", kind="amplitude", default=3.0, help="amplitude of the "
-            "wheelset's lateral oscillation for the quasi-linear contact [mm] (default 3; 0: "
-            "linearised at the centred position)")  # fmt: skip
-    if method:
-        add(parser, "--conicity-method", choices=("klingel", "regression"), default="klingel",
-            metavar="{klingel,regression}", help="equivalent conicity by EN 15302 Annex B "
-            "(Klingel, default) or Annex C (regression)")  # fmt: skip
-
-
 def contact_table_of(args, *, roll=False):
     """The contact table of --wheel, --rail, --gauge, --flange-back, --inclination (None
     without profiles; the other options are then refused)."""
@@ -157,30 +84,6 @@ def track_of(args):
             rolling_radius_mm=Track.rolling_radius_left_mm if radius is None else radius,
             rolling_radius_right_mm=getattr(args, "rolling_radius_right", None),
         )  # fmt: skip
-
-
-def range_option(parser, default=(5.0, 400.0)):
-    add(
-        parser,
-        "--speed-range",
-        kind="speed",
-        nargs=2,
-        metavar=("MIN", "MAX"),
-        action=SpeedRange,
-        default=(default[0] * KMH, default[1] * KMH),
-        help=f"speed range [km/h] (default {default[0]:g} {default[1]:g})",
-    )
-
-
-def output_option(parser):
-    add(
-        parser,
-        "--output",
-        kind="folder",
-        default="railsym-out",
-        help="folder for the files written (default ./railsym-out; created when the "
-        "first file is written)",
-    )
 
 
 def load_vehicle(args, *, profiles=True):
@@ -238,30 +141,24 @@ def dry_run(args) -> bool:
 
 
 def print_json(data, args=None):
-    """JSON on stdout; with the contact from profiles (args.contact) in a dict's 'contact'."""
+    """JSON on stdout; with the contact from profiles (args.contact) in a dict's 'contact'
+    (unless the command says its own)."""
     contact = getattr(args, "contact", None)
-    if contact is not None and isinstance(data, dict):
+    if contact is not None and isinstance(data, dict) and "contact" not in data:
         data = {**data, "contact": contact.as_dict()}
     print(json.dumps(data, indent=1))
 
 
-def print_contact(args):
-    """The contact from profiles in one line, where it came from (text output)."""
-    contact = getattr(args, "contact", None)
-    if contact is not None:
-        print(contact.describe())
-
-
-def print_files(args, files, **extra):
+def show(args, data, text, files=(), *, contact=True):
+    """A command's answer: with --json `data` and the files written, else the contact from
+    profiles in one line (where given, and `contact`: the command does not say its own),
+    `text` and the files, one a line."""
+    files = [str(f) for f in files]
     if args.json:
-        print_json({"files": [str(f) for f in files], **extra}, args)
-    else:
-        print_contact(args)
-        print("\n".join(str(f) for f in files))
-
-
-def kmh(v):
-    return "none" if v is None else f"{v / KMH:.1f} km/h"
+        return print_json({**data, "files": files} if files else data, args if contact else None)
+    said = getattr(args, "contact", None) if contact else None
+    lines = ([] if said is None else [said.describe()]) + [text] * bool(text) + files
+    print("\n".join(lines))
 
 
 def refuse(condition, message):
@@ -269,31 +166,45 @@ def refuse(condition, message):
         raise InputError(message)
 
 
-def write_out(text):
-    sys.stdout.write(text)
-
-
 def cant_base_of(args, *, cant_mm, deficiency=None):
     """--cant-base, or the base of --gauge's track (railsym.curving.assessment
     CANT_BASE_MM); without either only a curve with no cant and no deficiency asked for
-    may go on (its base scales nothing but the deficiency shown). railsym curving and
-    simulate over a curve."""
-    from ..curving.assessment import CANT_BASE_MM
+    may go on (its base scales nothing but the deficiency shown)."""
+    from ..curving.assessment import CANT_BASE_MM, cant_base_of_gauge
 
     if args.cant_base is not None:
         return args.cant_base
-    gauge = args.gauge
-    named = {1435.0: "standard", 1676.0: "indian-broad"}
-    gauge = named.get(gauge, gauge) if isinstance(gauge, float) else gauge
-    if gauge in CANT_BASE_MM:
-        return CANT_BASE_MM[gauge]
-    if gauge is None and deficiency is None and cant_mm == 0:
+    base = cant_base_of_gauge(args.gauge)
+    if base is not None:
+        return base
+    if args.gauge is None and deficiency is None and cant_mm == 0:
         return CANT_BASE_MM["standard"]
-    raise InputError(
-        "--cant-base is needed: "
-        + (
-            "give --gauge (standard or indian-broad) or the base in mm"
-            if gauge is None
-            else f"gauge {gauge} has no known cant base; give it in mm"
-        )  # fmt: skip
-    )
+    raise InputError("--cant-base is needed: " + (
+        "give --gauge (standard or indian-broad) or the base in mm" if args.gauge is None
+        else f"gauge {args.gauge} has no known cant base; give it in mm"))  # fmt: skip
+
+
+def steady_curves(args):
+    """The SteadyCurves of the --curve options (the cant base of --cant-base or --gauge)."""
+    from ..curving.curve import SteadyCurve
+
+    refuse(not args.curve, "give at least one --curve R=METRES,cant=MM,speed=KMH")
+    deficiencies = [c["deficiency"] for c in args.curve if "deficiency" in c]
+    cant = max((c["cant"] for c in args.curve if "cant" in c), default=0.0)
+    base = cant_base_of(args, cant_mm=cant, deficiency=deficiencies[0] if deficiencies else None)
+    return [SteadyCurve.given(radius_m=c["R"], speed=c["speed"], cant_mm=c.get("cant"),
+                              deficiency_mm=c.get("deficiency"), cant_base_mm=base)
+            for c in args.curve]  # fmt: skip
+
+
+def vary_of(given_ranges, vehicle, option="--vary"):
+    """{name: (low, high)} of the `option`s' (pattern, low, high), each parameter once."""
+    from ..vehicle.parameters import select
+
+    refuse(not given_ranges, f"give at least one {option} NAME=LOW:HIGHx")
+    out = {}
+    for pattern, low, high in given_ranges:
+        for name in select(vehicle.model, [pattern]):
+            refuse(name in out, f"{option}: {name} is varied twice")
+            out[name] = (low, high)
+    return out

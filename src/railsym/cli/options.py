@@ -17,23 +17,27 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError, RailsymError
+from ..nonlinear.geometry import MAX_SMOOTHING_M
+from ..nonlinear.inputs import MAX_DURATION_S, MAX_KICK_M
+from ..nonlinear.simulate import MAX_SAMPLE_RATE_HZ
+from ..studies.calibration import MAX_CONFLICT_SIZE as MAX_CONFLICT_SIZE
 from ..units import KMH, check_speed_range, parse_speed
 
 #: Bounds that keep time and memory sane: a count beyond them is a typing mistake.
 MAX_POINTS = 2000  # speeds of a root locus
+MAX_BRANCH_POINTS = 400  # orbits of a branch
 MAX_FREQUENCIES = 20_000  # frequencies of a ride band
-MAX_SAMPLES = 1_000_000  # rows of a study (as railsym.studies.study.MAX_ROWS)
 MAX_LEVELS = 1000
 MAX_CHUNK = 100_000
 MAX_STARTS = 100
 MAX_FIT_SAMPLES = 10_000
-MAX_CONFLICT_SIZE = 4  # as railsym.studies.calibration.MAX_CONFLICT_SIZE
 MAX_SEED = 2**32 - 1  # numpy's seed range
 MAX_FREQUENCY_HZ = 1000.0
 MAX_HEIGHT_M = 10.0
 MAX_SPEED_VALUES = 1000  # speeds of a ride-against-speed run
 MAX_VIEW_SPEEDS = 50  # speeds of a mode-shape page (each adds about 30 kB for icf37)
 MAX_RAMP_RATE_KMH_S = 100.0  # a deceleration of 2.8 g: no ramp method runs faster
+MAX_RUNS = 8  # speeds of simulate and of the report's simulation section (each a run)
 
 
 @dataclass(frozen=True)
@@ -317,8 +321,7 @@ def _speed_value(text):
 
 #: Lengths on the command line: a bare number is in mm (a kick of 1 is 1 mm).
 _LENGTHS = {"mm": 1e-3, "m": 1.0, "cm": 1e-2}
-MAX_KICK_MM = 50.0
-MAX_DURATION_S = 3600.0
+MAX_KICK_MM = MAX_KICK_M * 1e3
 
 
 def _kick(text):
@@ -431,9 +434,11 @@ KINDS = {
     "duration": Kind("duration", _duration, "S", "s"),
     "friction": Kind("friction coefficient", _friction, "MU"),
     "tolerance": bounded(1e-13, 1e-2, "relative tolerance", closed_low=True),
-    "sample_rate": bounded(0.0, 10_000.0 + 1e-9, "sample rate", unit="Hz"),
+    "sample_rate": bounded(0.0, MAX_SAMPLE_RATE_HZ + 1e-9, "sample rate", unit="Hz"),
     "millimetres": bounded(0.0, 2000.0, "length", unit="mm"),
-    "smoothing": bounded(0.0, 5.0 + 1e-9, "contact smoothing", unit="mm", closed_low=True),
+    "smoothing": bounded(
+        0.0, MAX_SMOOTHING_M * 1e3 + 1e-9, "contact smoothing", unit="mm", closed_low=True
+    ),
     "radius": bounded(0.0, 1e6 + 1e-6, "curve radius", unit="m"),
     "cant": bounded(0.0, 200.0 + 1e-9, "cant", unit="mm", closed_low=True),
     "transition": bounded(0.0, 10_000.0, "transition length", unit="m"),

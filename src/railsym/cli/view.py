@@ -5,63 +5,22 @@ from __future__ import annotations
 import sys
 
 from ..units import KMH
-from .common import analysis_options, dry_run, load_vehicle, print_json
-from .options import MAX_VIEW_SPEEDS, SpeedRange, add, count, given, refuse_unused
+from .common import dry_run, load_vehicle, refuse, show
+from .options import MAX_VIEW_SPEEDS, given, refuse_unused
 
 DEFAULT_SPEED = 80 * KMH
-DEFAULT_POINTS = 10
 
 
 def register(command):
-    p = command(
-        "view",
-        "an animated mode-shape page: one self-contained HTML file (no network) that draws "
-        "the vehicle from its generated geometry and animates each mode, at one speed or "
-        "along several",
-        cmd_view,
-    )
-    analysis_options(p)
-    add(p, "--speed", kind="speed", help="speed the page opens at [km/h] (default 80)")
-    speeds = p.add_mutually_exclusive_group()
-    add(
-        speeds,
-        "--speeds",
-        kind="speed",
-        nargs="+",
-        metavar="KMH",
-        help=f"speeds of the speed slider [km/h] (at most {MAX_VIEW_SPEEDS}; --speed is added)",
-    )
-    add(
-        speeds,
-        "--speed-range",
-        kind="speed",
-        nargs=2,
-        metavar=("MIN", "MAX"),
-        action=SpeedRange,
-        help="speeds of the slider from MIN to MAX [km/h] (--points of them; --speed is added)",
-    )
-    add(
-        p,
-        "--points",
-        type=count(2, MAX_VIEW_SPEEDS, "--points"),
-        default=DEFAULT_POINTS,
-        metavar="N",
-        help=f"speeds in --speed-range (default {DEFAULT_POINTS})",
-    )
-    add(
-        p,
-        "--output",
-        kind="page",
-        default="railsym-out/modes.html",
-        help="the page to write (default railsym-out/modes.html; its folder is created)",
-    )
+    command("view", "an animated mode-shape page: one self-contained HTML file (no network) "
+            "that draws the vehicle from its generated geometry and animates each mode, at one "
+            "speed or along several", cmd_view,
+            "analysis speed view_speeds|slider_range view_points page")  # fmt: skip
 
 
 def view_speeds(args):
     """(speeds [m/s], the one the page opens at): the listed ones and --speed."""
     import numpy as np
-
-    from ..errors import InputError
 
     if not args.speed_range:
         refuse_unused(args, "--points", "without --speed-range")
@@ -80,11 +39,12 @@ def view_speeds(args):
             f"({speeds[0] / KMH:g}-{speeds[-1] / KMH:g} km/h)",
             file=sys.stderr,
         )
-    if len(speeds) > MAX_VIEW_SPEEDS:
-        raise InputError(
-            f"--speeds: {len(speeds)} speeds, at most {MAX_VIEW_SPEEDS} (each adds to the page)"
-        )
+    refuse(
+        len(speeds) > MAX_VIEW_SPEEDS,
+        f"--speeds: {len(speeds)} speeds, at most {MAX_VIEW_SPEEDS} (each adds to the page)",
+    )
     return speeds, opening
+    # fmt: skip
 
 
 def cmd_view(args):
@@ -104,20 +64,16 @@ def cmd_view(args):
     path = write_page(vehicle, out, target.name, speeds=speeds, initial=opening)
     seconds = time.perf_counter() - start
     size = path.stat().st_size
-    if args.json:
-        print_json(
-            {
-                "page": str(path),
-                "bytes": size,
-                "seconds": round(seconds, 3),
-                "speeds_km_h": [round(v / KMH, 6) for v in speeds],
-            }
-        )
-        return 0
-    print(
-        f"{vehicle.title}, parameter set {vehicle.parameter_set}: modes at "
-        f"{len(speeds)} speed{'s' if len(speeds) > 1 else ''} "
-        f"({speeds[0] / KMH:g}-{speeds[-1] / KMH:g} km/h)"
+    data = {
+        "page": str(path),
+        "bytes": size,
+        "seconds": round(seconds, 3),
+        "speeds_km_h": [round(v / KMH, 6) for v in speeds],
+    }
+    text = (
+        f"{vehicle.title}, parameter set {vehicle.parameter_set}: modes at {len(speeds)} "
+        f"speed{'s' if len(speeds) > 1 else ''} ({speeds[0] / KMH:g}-{speeds[-1] / KMH:g} "
+        f"km/h)\npage written: {path} ({size / 1e3:.0f} kB in {seconds:.1f} s)"
     )
-    print(f"page written: {path} ({size / 1e3:.0f} kB in {seconds:.1f} s)")
-    return 0
+    show(args, data, text, contact=False)
+    # fmt: skip
