@@ -16,6 +16,9 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..contact.track import GAUGE_RANGE_MM, MAX_INCLINATION, ROLLING_RADIUS_RANGE_MM
+from ..curving.curve import MAX_CANT_DEFICIENCY_MM
+from ..curving.layout import MAX_CANT_MM
 from ..errors import InputError, RailsymError
 from ..nonlinear.geometry import MAX_SMOOTHING_M
 from ..nonlinear.inputs import MAX_DURATION_S, MAX_KICK_M
@@ -259,8 +262,9 @@ def _gauge(text):
     if t in GAUGES:
         return t
     value = _millimetres(t, "--gauge")
-    if not 500.0 <= value <= 2000.0:
-        raise ValueError(f"--gauge {value:g} mm is not a railway gauge (500 to 2000 mm)")
+    low, high = GAUGE_RANGE_MM
+    if not low <= value <= high:
+        raise ValueError(f"--gauge {value:g} mm is not a railway gauge ({low:g} to {high:g} mm)")
     return value
 
 
@@ -278,7 +282,7 @@ def _inclination(text):
         value = parse_inclination(text)
     except ContactError as exc:
         raise ValueError(exc.worded(f"--inclination {text.strip()}")) from None
-    if not (math.isfinite(value) and abs(value) <= 0.1):
+    if not (math.isfinite(value) and abs(value) <= MAX_INCLINATION):
         raise ValueError(f"--inclination {text!r}: a rail cant is at most 1:10 (0.1)")
     return value
 
@@ -309,8 +313,9 @@ def _flange_back(text):
 def _rolling_radius(text):
     """A wheel's nominal rolling radius in mm, in the contact's domain (contact.track)."""
     value = _millimetres(text, "rolling radius")
-    if not 150.0 <= value <= 800.0:
-        raise ValueError(f"rolling radius {value:g} mm is not a wheel's (150 to 800 mm)")
+    low, high = ROLLING_RADIUS_RANGE_MM
+    if not low <= value <= high:
+        raise ValueError(f"rolling radius {value:g} mm is not a wheel's ({low:g} to {high:g} mm)")
     return value
 
 
@@ -440,9 +445,15 @@ KINDS = {
         0.0, MAX_SMOOTHING_M * 1e3 + 1e-9, "contact smoothing", unit="mm", closed_low=True
     ),
     "radius": bounded(0.0, 1e6 + 1e-6, "curve radius", unit="m"),
-    "cant": bounded(0.0, 200.0 + 1e-9, "cant", unit="mm", closed_low=True),
+    "cant": bounded(0.0, MAX_CANT_MM + 1e-9, "cant", unit="mm", closed_low=True),
     "transition": bounded(0.0, 10_000.0, "transition length", unit="m"),
-    "cant_deficiency": bounded(-300.0, 300.0 + 1e-9, "cant deficiency", unit="mm", closed_low=True),
+    "cant_deficiency": bounded(
+        -MAX_CANT_DEFICIENCY_MM,
+        MAX_CANT_DEFICIENCY_MM + 1e-9,
+        "cant deficiency",
+        unit="mm",
+        closed_low=True,
+    ),
     "factor_range": Kind("NAME=LOW:HIGHx", _factor_range, "NAME=LOW:HIGHx"),
     "curve": Kind("curve", _curve, "R=M,cant=MM,speed=KMH"),
     "ramp_rate": bounded(0.0, MAX_RAMP_RATE_KMH_S + 1e-9, "ramp rate", unit="km/h per s"),

@@ -28,6 +28,11 @@ FLANGE_BACK = {1435.0: 1360.0, 1676.0: 1600.0}
 #: EN 13848-1, EN 15302: gauge measured 14 mm below the running surface.
 GAUGE_HEIGHT_MM = 14.0
 
+#: The domains [mm, or the tangent] a track set-up is checked against.
+GAUGE_RANGE_MM = (500.0, 2000.0)
+ROLLING_RADIUS_RANGE_MM = (150.0, 800.0)
+MAX_INCLINATION = 0.1
+
 
 @dataclasses.dataclass(frozen=True)
 class Track:
@@ -42,7 +47,7 @@ class Track:
     gauge_height_mm: float = GAUGE_HEIGHT_MM
 
     def __post_init__(self):
-        _check("gauge_mm", self.gauge_mm, 500.0, 2000.0, "a railway track gauge")
+        _check("gauge_mm", self.gauge_mm, *GAUGE_RANGE_MM, "a railway track gauge")
         _check(
             "flange_back_mm",
             self.flange_back_mm,
@@ -50,10 +55,16 @@ class Track:
             self.gauge_mm - 10.0,
             f"a flange-back distance for gauge {self.gauge_mm:g} mm",
         )
-        _check("inclination", self.inclination, -0.1, 0.1, "a rail cant (1:40 is 0.025)")
+        _check(
+            "inclination",
+            self.inclination,
+            -MAX_INCLINATION,
+            MAX_INCLINATION,
+            "a rail cant (1:40 is 0.025)",
+        )
         for side in ("left", "right"):
             name = f"rolling_radius_{side}_mm"
-            _check(name, getattr(self, name), 150.0, 800.0, "a wheel rolling radius")
+            _check(name, getattr(self, name), *ROLLING_RADIUS_RANGE_MM, "a wheel rolling radius")
         _check("gauge_height_mm", self.gauge_height_mm, 1.0, 30.0, "a gauge measuring height")
         if abs(self.rolling_radius_left_mm - self.rolling_radius_right_mm) > 20.0:
             raise SetupError(
@@ -99,7 +110,7 @@ def track_setup(
         raise SetupError(
             argument="gauge", value=gauge, reason=f"is not {', '.join(GAUGES)} or a value in mm"
         )
-    _check("gauge_mm", gauge_mm, 500.0, 2000.0, "a railway track gauge")
+    _check("gauge_mm", gauge_mm, *GAUGE_RANGE_MM, "a railway track gauge")
     if flange_back_mm is None:
         flange_back_mm = FLANGE_BACK.get(float(gauge_mm))
         if flange_back_mm is None:
