@@ -145,6 +145,9 @@ def main(argv=None) -> int:
         args = build_parser().parse_args(argv)
     except SystemExit as exc:  # usage errors (printed in one line), --help, --version
         return exc.code
+    except KeyboardInterrupt:  # while starting (the parser's imports): nothing written
+        print("railsym: interrupted", file=sys.stderr)
+        return 130
     warnings.formatwarning = _one_line_warning
     try:
         return args.handler(args) or 0
