@@ -302,3 +302,17 @@ def test_the_reports_tradeoff_refuses_bad_input_writing_nothing(capsys, tmp_path
     said = [line for line in err.splitlines() if not line.startswith("railsym: cannot compile")]
     assert code == 2 and message in err and len(said) == 1, err
     assert not (tmp_path / "r").exists()
+
+
+def test_the_objectives_the_command_offers_are_the_librarys():
+    import argparse
+
+    from railsym.cli import build_parser
+    from railsym.studies.tradeoff import MAX_DESIGNS, OBJECTIVES
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    options = sub.choices["tradeoff"]._option_string_actions
+    assert tuple(options["--objective"].choices) == tuple(OBJECTIVES)
+    options["--points"].type(str(MAX_DESIGNS))
+    with pytest.raises(argparse.ArgumentTypeError, match=f"between 2 and {MAX_DESIGNS}"):
+        options["--points"].type(str(MAX_DESIGNS + 1))

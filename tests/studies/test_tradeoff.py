@@ -220,13 +220,6 @@ def test_bad_input_is_refused_in_one_line(tradeoff_wheelset, options, message):
 # -- the command ------------------------------------------------------------------------
 
 
-def test_the_objectives_the_command_offers_are_the_librarys():
-    from railsym.cli.tradeoff import MAX_POINTS, OBJECTIVE_NAMES
-    from railsym.studies.tradeoff import MAX_DESIGNS, OBJECTIVES
-
-    assert OBJECTIVE_NAMES == tuple(OBJECTIVES) and MAX_POINTS == MAX_DESIGNS
-
-
 def test_worker_processes_give_the_same_designs(tradeoff_wheelset):
     """Designs run in chunks on 2 local processes (the vehicle rebuilt there) answer as in
     this one."""

@@ -16,24 +16,31 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..contact.track import GAUGE_RANGE_MM, MAX_INCLINATION, ROLLING_RADIUS_RANGE_MM
+from ..curving.curve import MAX_CANT_DEFICIENCY_MM
+from ..curving.layout import MAX_CANT_MM
 from ..errors import InputError, RailsymError
+from ..nonlinear.geometry import MAX_SMOOTHING_M
+from ..nonlinear.inputs import MAX_DURATION_S, MAX_KICK_M
+from ..nonlinear.simulate import MAX_SAMPLE_RATE_HZ
+from ..studies.calibration import MAX_CONFLICT_SIZE as MAX_CONFLICT_SIZE
 from ..units import KMH, check_speed_range, parse_speed
 
 #: Bounds that keep time and memory sane: a count beyond them is a typing mistake.
 MAX_POINTS = 2000  # speeds of a root locus
+MAX_BRANCH_POINTS = 400  # orbits of a branch
 MAX_FREQUENCIES = 20_000  # frequencies of a ride band
-MAX_SAMPLES = 1_000_000  # rows of a study (as railsym.studies.study.MAX_ROWS)
 MAX_LEVELS = 1000
 MAX_CHUNK = 100_000
 MAX_STARTS = 100
 MAX_FIT_SAMPLES = 10_000
-MAX_CONFLICT_SIZE = 4  # as railsym.studies.calibration.MAX_CONFLICT_SIZE
 MAX_SEED = 2**32 - 1  # numpy's seed range
 MAX_FREQUENCY_HZ = 1000.0
 MAX_HEIGHT_M = 10.0
 MAX_SPEED_VALUES = 1000  # speeds of a ride-against-speed run
 MAX_VIEW_SPEEDS = 50  # speeds of a mode-shape page (each adds about 30 kB for icf37)
 MAX_RAMP_RATE_KMH_S = 100.0  # a deceleration of 2.8 g: no ramp method runs faster
+MAX_RUNS = 8  # speeds of simulate and of the report's simulation section (each a run)
 
 
 @dataclass(frozen=True)
@@ -255,8 +262,9 @@ def _gauge(text):
     if t in GAUGES:
         return t
     value = _millimetres(t, "--gauge")
-    if not 500.0 <= value <= 2000.0:
-        raise ValueError(f"--gauge {value:g} mm is not a railway gauge (500 to 2000 mm)")
+    low, high = GAUGE_RANGE_MM
+    if not low <= value <= high:
+        raise ValueError(f"--gauge {value:g} mm is not a railway gauge ({low:g} to {high:g} mm)")
     return value
 
 
@@ -274,7 +282,7 @@ def _inclination(text):
         value = parse_inclination(text)
     except ContactError as exc:
         raise ValueError(exc.worded(f"--inclination {text.strip()}")) from None
-    if not (math.isfinite(value) and abs(value) <= 0.1):
+    if not (math.isfinite(value) and abs(value) <= MAX_INCLINATION):
         raise ValueError(f"--inclination {text!r}: a rail cant is at most 1:10 (0.1)")
     return value
 
@@ -305,8 +313,9 @@ def _flange_back(text):
 def _rolling_radius(text):
     """A wheel's nominal rolling radius in mm, in the contact's domain (contact.track)."""
     value = _millimetres(text, "rolling radius")
-    if not 150.0 <= value <= 800.0:
-        raise ValueError(f"rolling radius {value:g} mm is not a wheel's (150 to 800 mm)")
+    low, high = ROLLING_RADIUS_RANGE_MM
+    if not low <= value <= high:
+        raise ValueError(f"rolling radius {value:g} mm is not a wheel's ({low:g} to {high:g} mm)")
     return value
 
 
@@ -317,8 +326,7 @@ def _speed_value(text):
 
 #: Lengths on the command line: a bare number is in mm (a kick of 1 is 1 mm).
 _LENGTHS = {"mm": 1e-3, "m": 1.0, "cm": 1e-2}
-MAX_KICK_MM = 50.0
-MAX_DURATION_S = 3600.0
+MAX_KICK_MM = MAX_KICK_M * 1e3
 
 
 def _kick(text):
@@ -431,13 +439,21 @@ KINDS = {
     "duration": Kind("duration", _duration, "S", "s"),
     "friction": Kind("friction coefficient", _friction, "MU"),
     "tolerance": bounded(1e-13, 1e-2, "relative tolerance", closed_low=True),
-    "sample_rate": bounded(0.0, 10_000.0 + 1e-9, "sample rate", unit="Hz"),
+    "sample_rate": bounded(0.0, MAX_SAMPLE_RATE_HZ + 1e-9, "sample rate", unit="Hz"),
     "millimetres": bounded(0.0, 2000.0, "length", unit="mm"),
-    "smoothing": bounded(0.0, 5.0 + 1e-9, "contact smoothing", unit="mm", closed_low=True),
+    "smoothing": bounded(
+        0.0, MAX_SMOOTHING_M * 1e3 + 1e-9, "contact smoothing", unit="mm", closed_low=True
+    ),
     "radius": bounded(0.0, 1e6 + 1e-6, "curve radius", unit="m"),
-    "cant": bounded(0.0, 200.0 + 1e-9, "cant", unit="mm", closed_low=True),
+    "cant": bounded(0.0, MAX_CANT_MM + 1e-9, "cant", unit="mm", closed_low=True),
     "transition": bounded(0.0, 10_000.0, "transition length", unit="m"),
-    "cant_deficiency": bounded(-300.0, 300.0 + 1e-9, "cant deficiency", unit="mm", closed_low=True),
+    "cant_deficiency": bounded(
+        -MAX_CANT_DEFICIENCY_MM,
+        MAX_CANT_DEFICIENCY_MM + 1e-9,
+        "cant deficiency",
+        unit="mm",
+        closed_low=True,
+    ),
     "factor_range": Kind("NAME=LOW:HIGHx", _factor_range, "NAME=LOW:HIGHx"),
     "curve": Kind("curve", _curve, "R=M,cant=MM,speed=KMH"),
     "ramp_rate": bounded(0.0, MAX_RAMP_RATE_KMH_S + 1e-9, "ramp rate", unit="km/h per s"),
