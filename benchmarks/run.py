@@ -532,43 +532,81 @@ def _nonlinear():
     )
 
 
-def _bifurcation():
-    """Branches of limit cycles and the ramp method beside them: the restrained wheelset
-    on S1002/60E1 (1435 mm, 1:40), whose branch reaches its fold, and icf37 on S1002/60E1
-    (1676/1600 mm, 1:40), Shen-Hedrick-Elkins at mu 0.4, its table smoothed over the
-    bifurcation command's default width, 40 orbits."""
+#: The ramp rows' START [km/h] and kick [m]: where the kick hunts, so that the ramp starts on
+#: a cycle (railsym.nonlinear_critical_speed refuses one that does not). A 3 mm kick at 450
+#: km/h dies out on icf37 (the row once timed that ramp: "hunting stops at 449.0 km/h").
+RAMPS = {
+    "restrained wheelset": dict(ramp_from=250, kick=3e-3),
+    "icf37": dict(ramp_from=450, kick=5e-3),
+}
+
+
+#: The fold rows' ramp (5 km/h per s from `ramp_from` after `kick`) and their baseline, the
+#: slow ramp (`slow`: from, to [km/h], rate [km/h per s]); each kick hunts at its START.
+FOLDS = {
+    "restrained wheelset": dict(ramp_from=250, kick=3e-3, slow=(200, 150, 0.25)),
+    "icf37": dict(ramp_from=450, kick=5e-3, slow=(350, 240, 0.0625)),
+}
+
+
+def wheelset_on_profiles():
+    """The restrained wheelset on S1002/60E1 (1435 mm, 1:40), Kalker's linear law."""
     from railsym.contact import contact_table, track_setup
     from railsym.nonlinear import NonlinearVehicle
 
     setup = track_setup("standard", inclination="1:40", rolling_radius_mm=457.5)
-    wheelset = NonlinearVehicle(
+    return NonlinearVehicle(
         railsym.load("wheelset_restrained"), table=contact_table("S1002", "60E1", setup)
     )
-    _branch_rows(
-        "restrained wheelset",
-        wheelset,
-        points=110,
-        amplitude=2e-5,
-        ramp_from=250,
-        excite=(150, 400, 1, 1e-3),
-    )
+
+
+def icf37_on_profiles():
+    """icf37's earlier fit on S1002/60E1 (1676/1600 mm, 1:40), Shen-Hedrick-Elkins at mu
+    0.4, its table smoothed over the bifurcation command's default width."""
+    from railsym.cli.bifurcation import CONTACT_SMOOTHING_MM
+    from railsym.contact import contact_table, track_setup
+    from railsym.nonlinear import NonlinearVehicle
+
     setup = track_setup(
         "indian-broad", flange_back_mm=1600, inclination="1:40", rolling_radius_mm=457.5
     )
-    from railsym.cli.bifurcation import CONTACT_SMOOTHING_MM
-
-    coach = NonlinearVehicle(
+    return NonlinearVehicle(
         railsym.load("icf37", PAPER_FIT),  # its Hopf point below 600 km/h (README)
         table=contact_table("S1002", "60E1", setup),
         creep="shen-hedrick-elkins",
         friction=0.4,
         contact_smoothing=CONTACT_SMOOTHING_MM * 1e-3,
     )
-    _branch_rows(
-        "icf37", coach, points=40, amplitude=5e-5, ramp_from=450, excite=(300, 560, 10, 5e-3)
+
+
+def ramp_answer(vehicle, start, *, ramp_from, kick):
+    """The ramp method's answer (railsym.nonlinear_critical_speed, method 'ramp'): 1 km/h
+    per s from `ramp_from` to 100 km/h after a `kick` [m], once a run of that kick at
+    `ramp_from` hunts (InputError otherwise); `start`: (Hopf, linear CriticalSpeed)."""
+    from railsym.hunting import nonlinear_critical_speed
+
+    speeds = (ramp_from * KMH, 100 * KMH)
+    return nonlinear_critical_speed(
+        vehicle, method="ramp", start=start, speeds=speeds, rate=1 * KMH, kick=kick
     )
-    _fold_rows("restrained wheelset", wheelset, ramp_from=250, kick=3e-3, slow=(200, 150, 0.25))
-    _fold_rows("icf37", coach, ramp_from=450, kick=5e-3, slow=(350, 240, 0.0625))
+
+
+def _bifurcation():
+    """Branches of limit cycles and the ramp method beside them: the restrained wheelset,
+    whose branch reaches its fold, and icf37, 40 orbits (wheelset_on_profiles,
+    icf37_on_profiles)."""
+    wheelset = wheelset_on_profiles()
+    _branch_rows(
+        "restrained wheelset",
+        wheelset,
+        points=110,
+        amplitude=2e-5,
+        excite=(150, 400, 1, 1e-3),
+    )
+    coach = icf37_on_profiles()
+    _branch_rows("icf37", coach, points=40, amplitude=5e-5, excite=(300, 560, 10, 5e-3))
+    _fold_rows("restrained wheelset", wheelset, **FOLDS["restrained wheelset"])
+    _fold_rows("icf37", coach, **FOLDS["icf37"])
     _nonlinear_study_row()
 
 
@@ -645,18 +683,18 @@ def _fold_rows(name, vehicle, *, ramp_from, kick, slow):
     )
 
 
-def _branch_rows(name, vehicle, *, points, amplitude, ramp_from, excite):
-    """The branch's row (time, verdict or why it is partial), the ramp's (a 3 mm kick
-    at `ramp_from` km/h, 1 km/h per s down to 100 km/h) and the excitation method's
-    (`excite`: from, to, step [km/h] and the kick [m], 10 s at each speed)."""
+def _branch_rows(name, vehicle, *, points, amplitude, excite):
+    """The branch's row (time, verdict or why it is partial), the ramp method's (RAMPS:
+    its kick at its START, 1 km/h per s down to 100 km/h; ramp_answer) and the excitation
+    method's (`excite`: from, to, step [km/h] and the kick [m], 10 s at each speed)."""
     from railsym.errors import InputError
     from railsym.hunting.continuation import Settings, follow
     from railsym.hunting.hopf import hopf_point
-    from railsym.hunting.ramp import ramp
     from railsym.linear.stability import critical_speed
 
     start = time.perf_counter()
-    linear = critical_speed(vehicle.linear, speed_range=(5 * KMH, 700 * KMH)).critical_speed
+    found_linear = critical_speed(vehicle.linear, speed_range=(5 * KMH, 700 * KMH))
+    linear = found_linear.critical_speed
     hopf = hopf_point(vehicle, linear)
     branch = follow(vehicle, hopf, settings=Settings(points=points, start_amplitude=amplitude))
     ours = time.perf_counter() - start
@@ -676,15 +714,15 @@ def _branch_rows(name, vehicle, *, points, amplitude, ramp_from, excite):
         "<= 60 s",
     )
     start = time.perf_counter()
+    settings = RAMPS[name]
     try:
-        result = ramp(
-            vehicle, start_speed=ramp_from * KMH, end_speed=100 * KMH, rate=1 * KMH, kick=3e-3
-        )
-        said = "n/a" if result.speed is None else f"{result.speed / KMH:.1f} km/h"
+        answer = ramp_answer(vehicle, (hopf, found_linear), **settings)
+        said = f"{answer.speed / KMH:.1f} km/h" if answer.speed else answer.reason
     except InputError as exc:
-        said = f"not found ({exc})"
+        said = f"no answer ({exc})"
     row(
-        f"{name} ramp method, 1 km/h per s from {ramp_from} km/h: hunting stops at {said}",
+        f"{name} ramp method, {settings['kick'] * 1e3:g} mm kick, 1 km/h per s from "
+        f"{settings['ramp_from']} km/h: hunting stops at {said}",
         time.perf_counter() - start,
         False,
         "beside the fold",

@@ -248,38 +248,55 @@ def _dense_crossings(family, low_kmh, high_kmh):
     return found, bool(growth[0] > 0)
 
 
+def _agrees(result, reference, at_start, family):
+    """The search's crossings are the scan's (to 0.1 km/h, the same direction), its status
+    at the range start too, and each crossing's kind is that of the eigenvalue leading
+    just beyond it."""
+    ours = [(c.speed / KMH, c.onset) for c in result.crossings]
+    same = result.unstable_at_start == at_start and len(ours) == len(reference)
+    same = same and all(
+        abs(a - b) <= 0.1 and ra == rb for (a, ra), (b, rb) in zip(ours, reference, strict=False)
+    )
+    for c in result.crossings:
+        after = family.spectrum(c.speed + (0.02 if c.onset else -0.02) * KMH)
+        lead = int(np.argmax(after.values.real))
+        same = same and (c.instability == "hunting") == bool(after.values[lead].imag != 0)
+    return same
+
+
+def search_mismatches(count, seed=11):
+    """{validated: [(coach, its crossings, the scan's)]} where the search (on the 20 km/h
+    grid, and validated) disagrees with a 1 km/h scan, over `count` random ICF coaches
+    (suspension +/-30 %, conicity 0.05-0.4; the first 100 are the suite's). By hand:
+    python -c "import sys; sys.path.insert(0, 'tests'); import test_derivatives as t;
+    print(t.search_mismatches(1000))"."""
+    model = load("icf37")
+    base = model.default_parameters()
+    rng = np.random.default_rng(seed)
+    suspension = [n for n in model.parameter_names if n.startswith(("primary_", "secondary_"))]
+    suspension = [n for n in suspension if base[n] > 0 and model.spec(n).kind != "length"]
+    mismatches = {False: [], True: []}
+    for k in range(count):
+        changes = {n: base[n] * rng.uniform(0.7, 1.3) for n in suspension}
+        changes["conicity"] = rng.uniform(0.05, 0.4)
+        family = Vehicle(model, base.with_values(changes))
+        reference, at_start = _dense_crossings(family, 5, 400)
+        for validated, found in mismatches.items():
+            result = critical_speed(family, kinds=False, validated=validated)
+            if not _agrees(result, reference, at_start, family):
+                found.append((k, [(c.speed / KMH, c.onset) for c in result.crossings], reference))
+    return mismatches
+
+
 @pytest.mark.slow
 def test_critical_speed_search_equals_a_dense_scan_on_random_coaches():
     """100 random ICF coaches (suspension +/-30 %, conicity 0.05-0.4): the safeguarded
-    20 km/h search finds the same crossings as a 1 km/h scan refined by Brent (to 0.1
-    km/h), the same status at the range start, and the same kind (hunting or divergence)
-    at each crossing. The scan is most of the time, so the sample size is what costs: when
-    the sample was cut from 200 to these first 100, 10 of them had a stable window inside
-    an unstable stretch and 4 failed without the branch safeguard (the 5 km/h windows the
-    search used to miss; 6 of 200)."""
-    model = load("icf37")
-    base = model.default_parameters()
-    rng = np.random.default_rng(11)
-    suspension = [n for n in model.parameter_names if n.startswith(("primary_", "secondary_"))]
-    suspension = [n for n in suspension if base[n] > 0 and model.spec(n).kind != "length"]
-    mismatches = []
-    for k in range(100):
-        changes = {n: base[n] * rng.uniform(0.7, 1.3) for n in suspension}
-        changes["conicity"] = rng.uniform(0.05, 0.4)
-        params = base.with_values(changes)
-        family = Vehicle(model, params)
-        result = critical_speed(family, kinds=False)
-        reference, at_start = _dense_crossings(family, 5, 400)
-        ours = [(c.speed / KMH, c.onset) for c in result.crossings]
-        same = result.unstable_at_start == at_start and len(ours) == len(reference)
-        same = same and all(
-            abs(a - b) <= 0.1 and ra == rb
-            for (a, ra), (b, rb) in zip(ours, reference, strict=False)
-        )
-        for c in result.crossings:
-            after = family.spectrum(c.speed + (0.02 if c.onset else -0.02) * KMH)
-            lead = int(np.argmax(after.values.real))
-            same = same and (c.instability == "hunting") == bool(after.values[lead].imag != 0)
-        if not same:
-            mismatches.append((k, ours, reference))
-    assert not mismatches, mismatches[:3]
+    20 km/h search, and the validated one, find the same crossings as a 1 km/h scan refined
+    by Brent (to 0.1 km/h), the same status at the range start, and the same kind (hunting
+    or divergence) at each crossing. The scan is most of the time, so the sample size is
+    what costs: when the sample was cut from 200 to these first 100, 10 of them had a
+    stable window inside an unstable stretch and 4 failed without the branch safeguard
+    (the 5 km/h windows the search used to miss; 6 of 200). 1000 coaches (by hand, see
+    search_mismatches): no disagreement either way."""
+    mismatches = search_mismatches(100)
+    assert not mismatches[False] and not mismatches[True], mismatches

@@ -21,8 +21,12 @@ from ..units import KMH, check_speed_range
 from ..vehicle.spectrum import Kind, Stability
 from ..vehicle.vehicle import HUNTING_MAX_HZ
 from .modal import Mode, name_modes
+from .steps import stable_reach
 
 SPEED_TOLERANCE = 0.01 * KMH  # m/s; results are quoted to 0.1 km/h
+#: The validated search's finest step [m/s]: where the proof reaches less, a mode is near
+#: the axis, and the search samples every RESOLUTION (the dense scan's 1 km/h).
+RESOLUTION = 1 * KMH
 #: The default speed range [m/s] of a stability verdict.
 SPEED_RANGE = (5 * KMH, 400 * KMH)
 
@@ -367,7 +371,13 @@ def check_range(speed_range):
 
 
 def critical_speed(
-    vehicle, *, speed_range=SPEED_RANGE, step=20 * KMH, damping_threshold=None, kinds=True
+    vehicle,
+    *,
+    speed_range=SPEED_RANGE,
+    step=20 * KMH,
+    damping_threshold=None,
+    kinds=True,
+    validated=False,
 ) -> CriticalSpeed:
     """Stable and unstable speed intervals in `speed_range` (low, high) [m/s] and the
     crossings between them; the linear critical speed is the first onset.
@@ -382,22 +392,27 @@ def critical_speed(
     at least `step` wide, where the growth rate is well described by such a parabola, or
     where the modes handing over move linearly enough; a narrower window with sharper
     curvature can be missed (pass a smaller step to look closer). Checked against a 1 km/h
-    scan on 100 random coaches (tests/test_derivatives.py). With `kinds`,
+    scan on 100 random coaches (tests/test_derivatives.py). With `validated`, the grid
+    steps as far as a proof allows (railsym.linear.steps): every stretch so stepped is
+    proved free of crossings, so no window in it is missed however narrow; where the proof
+    reaches less than `step`/8 (a mode near the axis, an unstable stretch) the grid above
+    and its safeguards are kept. With `kinds`,
     the first crossing of a car-body mode (primary hunting) and of a running-gear mode
     (secondary) are found too.
     """
     check_range(speed_range)
     low, high = (float(v) for v in speed_range)
     _check_restrained(vehicle, low, high)
-    speeds = np.unique(np.append(np.arange(low, high, step), high))
+    grid = np.unique(np.append(np.arange(low, high, step), high))
 
     def sample(v):
         """With a damping threshold, grid samples keep their eigenvectors: the least
         damping asks for them at these speeds (one solve each)."""
         return vehicle.spectrum(v, vectors=damping_threshold is not None).growth()
 
+    speeds, proved = _walk(vehicle, low, high, step) if validated else (grid, [])
     growth = np.array([sample(v) for v in speeds])
-    speeds, growth = _safeguard(sample, speeds, growth)
+    speeds, growth = _safeguard(sample, speeds, growth, proved)
     speeds, growth = _branch_safeguard(vehicle, speeds, growth, sample)
     boundaries = _roots(vehicle.growth, speeds, growth)
     intervals = _intervals(vehicle, low, high, boundaries, bool(growth[0] > 0))
@@ -419,14 +434,44 @@ def critical_speed(
     if damping_threshold is not None:
         result.damping_threshold = damping_threshold
         result.threshold_intervals = _threshold_intervals(
-            vehicle, speeds, (low, high), damping_threshold
+            vehicle, np.union1d(speeds, grid), (low, high), damping_threshold
         )
     return result
 
 
-def _safeguard(fn, speeds, values, rounds=3):
+def _walk(vehicle, low, high, step):
+    """Speeds from `low` to `high` [m/s]: from a stable speed, the step proved stable
+    (railsym.linear.steps) where it is at least RESOLUTION, else RESOLUTION (a mode is
+    near the axis: the grid shrinks); from an unstable one, `step`. Also the proved
+    stretches [(a, b)]."""
+    speeds, proved, v, guess = [low], [], low, step
+    while v < high:
+        stable = vehicle.spectrum(v, vectors=True).growth() <= 0
+        reach = _reach(vehicle, v, high - v, guess) if stable else 0.0
+        if reach >= min(RESOLUTION, high - v):
+            proved.append((v, v + reach))
+            guess, v = reach, v + reach
+        else:
+            guess, v = step, min(v + (RESOLUTION if stable else step), high)
+        speeds.append(v)
+    return np.array(speeds), proved
+
+
+def _reach(vehicle, speed, limit, guess):
+    """The step above `speed` proved stable for every speed-dependent block (the others
+    do not move; the vehicle is stable at `speed`)."""
+    reach = limit
+    for k, block in enumerate(vehicle.blocks):
+        if block.speed_dependent and reach > 0:
+            values, vectors, _ = vehicle.block_spectrum(k, speed, vectors=True)
+            reach = stable_reach(block.parts, speed, values, vectors, limit=reach, guess=guess)
+    return reach
+
+
+def _safeguard(fn, speeds, values, proved=(), rounds=3):
     """Add samples where the parabola through three neighbouring samples reaches the other
-    side of zero between them (a window narrower than the grid)."""
+    side of zero between them (a window narrower than the grid), but in `proved`
+    stretches (no crossing there)."""
     for _ in range(rounds):
         extra = []
         for i in range(1, len(speeds) - 1):
@@ -440,7 +485,8 @@ def _safeguard(fn, speeds, values, rounds=3):
                 continue
             turn = (v[0] + v[1]) / 2 - f01 / (2 * a)
             peak = g[0] + f01 * (turn - v[0]) + a * (turn - v[0]) * (turn - v[1])
-            if v[0] < turn < v[2] and (peak > 0) != (g[1] > 0):
+            inside = any(a <= turn <= b for a, b in proved)
+            if v[0] < turn < v[2] and (peak > 0) != (g[1] > 0) and not inside:
                 extra.append(turn)
         before = len(speeds)
         speeds, values = _insert(fn, speeds, values, extra)

@@ -1,0 +1,57 @@
+"""benchmarks/run.py states each row's result as its method's answer: every ramp it runs
+starts where its kick hunts (a ramp started on no cycle stops where the kick dies out,
+which says nothing: the icf37 ramp row once timed a 3 mm kick at 450 km/h, "hunting stops
+at 449.0 km/h"), and the restrained wheelset's ramp row says the method's documented
+158.1 km/h (README; test_critical_speed)."""
+
+import importlib.util
+import os
+from pathlib import Path
+
+import pytest
+from conftest import needs_compiler
+
+from railsym.hunting import start_point
+from railsym.hunting.excitation import excitation
+from railsym.units import KMH
+
+#: A ramp and a few 10 s runs of icf37 on profiles: tens of seconds on the 2-core machine.
+pytestmark = [needs_compiler, pytest.mark.slow]
+BENCH = Path(__file__).resolve().parent.parent / "benchmarks" / "run.py"
+
+
+@pytest.fixture(scope="module")
+def bench():
+    """benchmarks/run.py as a module (its single-threaded BLAS setting left out of this
+    process's environment)."""
+    saved = dict(os.environ)
+    spec = importlib.util.spec_from_file_location("bench", BENCH)
+    module = importlib.util.module_from_spec(spec)
+    try:
+        spec.loader.exec_module(module)
+    finally:
+        os.environ.clear()
+        os.environ.update(saved)
+    return module
+
+
+def test_the_wheelset_ramp_row_says_the_documented_answer(bench):
+    wheelset = bench.wheelset_on_profiles()
+    start = start_point(wheelset, (5 * KMH, 700 * KMH), without_jacobian=True)
+    answer = bench.ramp_answer(wheelset, start, **bench.RAMPS["restrained wheelset"])
+    assert round(answer.speed / KMH, 1) == 158.1
+
+
+def test_every_ramp_of_the_icf37_rows_starts_where_its_kick_hunts(bench):
+    """The ramp row's and the fold row's START (and the fold row's slow baseline ramp's):
+    a 10 s run of the kick there is sustained hunting; the kick the ramp row once used
+    dies out at its START."""
+    coach = bench.icf37_on_profiles()
+    ramp, fold = bench.RAMPS["icf37"], bench.FOLDS["icf37"]
+    starts = {(ramp["ramp_from"], ramp["kick"]), (fold["ramp_from"], fold["kick"])}
+    starts.add((fold["slow"][0], fold["kick"]))
+    for speed, kick in sorted(starts):
+        run = excitation(coach, [speed * KMH], kick=kick, duration=10.0).runs[0]
+        assert run.verdict == "sustained", (speed, kick, run.verdict)
+    old = excitation(coach, [450 * KMH], kick=3e-3, duration=10.0).runs[0]
+    assert old.verdict != "sustained"
