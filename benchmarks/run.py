@@ -169,18 +169,7 @@ def main():
 
     modal = _modal(model, params, speed)
 
-    crit = best(lambda: critical_speed(Vehicle(model, params)), repeat=3)
-    family = Vehicle(model, params)
-    scan = best(
-        lambda: [np.linalg.eigvals(family.state_matrix(v * KMH)) for v in range(5, 401)], repeat=3
-    )
-    row(
-        f"linear critical speed to 0.1 km/h, 5-400 km/h (vs 1 km/h dense scan, eigenvalues "
-        f"only); = {crit / modal:.1f} modal analyses",
-        crit,
-        scan,
-        "<= 5 modal analyses' worth",
-    )
+    _critical_speed_rows(model, params, modal)
     exact = best(lambda: sensitivity(Vehicle(model, params)), repeat=3)
     start = time.perf_counter()
     sensitivity(Vehicle(model, params), method="fd")
@@ -201,6 +190,38 @@ def main():
     _curving()
     _tradeoff()
     _studies(model, params)
+
+
+def _critical_speed_rows(model, params, modal):
+    """The linear critical speed on the 20 km/h grid and by validated steps, each from a
+    fresh vehicle (its eigen-solves counted), against a 1 km/h scan; `modal`: one modal
+    analysis's time. Both state their verdict (the same here)."""
+    crit = best(lambda: critical_speed(Vehicle(model, params)), repeat=3)
+    family = Vehicle(model, params)
+    scan = best(
+        lambda: [np.linalg.eigvals(family.state_matrix(v * KMH)) for v in range(5, 401)], repeat=3
+    )
+    counted = Vehicle(model, params)
+    found = critical_speed(counted)
+    row(
+        f"linear critical speed to 0.1 km/h, 5-400 km/h: {found.status}, "
+        f"{sum(counted.solves.values())} eigen-solves (vs 1 km/h dense scan, eigenvalues "
+        f"only); = {crit / modal:.1f} modal analyses",
+        crit,
+        scan,
+        "<= 4 modal analyses' worth",
+    )
+    checked = best(lambda: critical_speed(Vehicle(model, params), validated=True), repeat=3)
+    counted = Vehicle(model, params)
+    found = critical_speed(counted, validated=True)
+    row(
+        f"  the same by validated steps (docs/validated-steps.md): {found.status}, "
+        f"{sum(counted.solves.values())} eigen-solves with vectors; = "
+        f"{checked / modal:.1f} modal analyses (vs the grid)",
+        checked,
+        crit,
+        "",
+    )
 
 
 def _modal(model, params, speed):
@@ -878,6 +899,10 @@ def _studies(model, params):
         for r in plan.rows[:LOOP_SETS]:  # the plain loop over the public API
             critical_speed(Vehicle(model, params.with_values(r)), kinds=False)
         loop = (time.perf_counter() - start) * STUDY_SETS / LOOP_SETS
+        start = time.perf_counter()
+        for r in plan.rows[:LOOP_SETS]:
+            critical_speed(Vehicle(model, params.with_values(r)), kinds=False, validated=True)
+        validated = (time.perf_counter() - start) * STUDY_SETS / LOOP_SETS
         row(
             f"parameter study, 10^4 sets, +-20 % on primary and secondary (measured on "
             f"{STUDY_SETS}, x{scale:.0f}), 2 workers (vs plain loop over the public API, "
@@ -885,6 +910,13 @@ def _studies(model, params):
             two * scale,
             loop * scale,
             "<= 30 s, >= 10 x faster than the loop",
+        )
+        row(
+            f"  the plain loop by validated steps, one process, measured on {LOOP_SETS} (vs "
+            "the plain loop on the grid)",
+            validated * scale,
+            loop * scale,
+            "",
         )
         row(
             "  speed-up from 1 to 2 worker processes (each single-threaded)",
@@ -915,6 +947,13 @@ if __name__ == "__main__":
         print("| what | railsym | baseline | baseline / railsym | target |")
         print("|---|---|---|---|---|")
         _tradeoff(nonlinear_only=True)
+    elif sys.argv[1:] == ["linear"]:  # the critical speed's rows and the study's
+        print("| what | railsym | baseline | baseline / railsym | target |")
+        print("|---|---|---|---|---|")
+        model = railsym.load_model("icf37")
+        params = model.default_parameters()
+        _critical_speed_rows(model, params, _modal(model, params, 80 * KMH))
+        _studies(model, params)
     elif sys.argv[1:] == ["modal"]:
         print("| what | railsym | baseline | baseline / railsym | target |")
         print("|---|---|---|---|---|")

@@ -17,6 +17,9 @@ from railsym.units import KMH
 #: (conicity 0.446) and 194.4-195.7 km/h (0.448), both inside what the 20 km/h grid
 #: calls stable (it reports a critical speed of 236.0 and 235.3 km/h).
 NARROW = {0.446: (192.8, 198.4), 0.448: (194.4, 195.7)}
+#: Narrower than RESOLUTION (the search's guarantee): 194.7-195.3 km/h, peak growth 8e-5
+#: 1/s. No proved stretch may pass over it.
+NARROWER = 0.4481
 
 MODELS = [
     ("icf37", None, {}),
@@ -61,6 +64,14 @@ def test_proved_stretches_hold_no_unstable_speed(model, params, changes):
     for a, b in proved:
         inside = np.linspace(a, b, 9)
         assert max(coach.growth(v) for v in inside) <= 0, (a / KMH, b / KMH)
+
+
+@pytest.mark.parametrize("conicity", [*NARROW, NARROWER])
+def test_no_proved_stretch_overlaps_a_narrow_window(conicity):
+    coach = vehicle("icf37", PAPER_FIT, conicity=conicity)
+    ((onset, end),) = scan_windows(coach, 185, 205)
+    _, proved = stability._walk(coach, 5 * KMH, 400 * KMH, 20 * KMH)
+    assert all(b / KMH <= onset or a / KMH >= end for a, b in proved)
 
 
 @pytest.mark.parametrize("conicity", sorted(NARROW))

@@ -7,6 +7,15 @@ The speed structure makes a sweep cheap: A(V) = sum_p V^p A_p with the A_p compu
 so each speed costs a few matrix additions and one eigenvalue solve. Undamped modes
 (neutrally stable, real part zero up to rounding) are reported as such and never counted
 as crossings: see spectrum.solve for the error bound each eigenvalue carries.
+
+The default search samples a 20 km/h grid with safeguards, which can step over an
+unstable window narrower than the grid (the paper fit at conicity 0.446 hunts at
+192.8-198.4 km/h, which the grid calls stable: tests/test_validated_steps.py). With
+`validated`, it steps from each stable speed as far as railsym.linear.steps proves no
+eigenvalue reaches the axis (no window of any width there), at least RESOLUTION, and
+samples every RESOLUTION where a mode is nearer the axis than that proof reaches: in a
+stable stretch no unstable window wider than RESOLUTION is missed. Unstable stretches
+keep the grid and its safeguards (no proof is made there).
 """
 
 from __future__ import annotations
@@ -392,13 +401,9 @@ def critical_speed(
     at least `step` wide, where the growth rate is well described by such a parabola, or
     where the modes handing over move linearly enough; a narrower window with sharper
     curvature can be missed (pass a smaller step to look closer). Checked against a 1 km/h
-    scan on 100 random coaches (tests/test_derivatives.py). With `validated`, the grid
-    steps as far as a proof allows (railsym.linear.steps): every stretch so stepped is
-    proved free of crossings, so no window in it is missed however narrow; where the proof
-    reaches less than `step`/8 (a mode near the axis, an unstable stretch) the grid above
-    and its safeguards are kept. With `kinds`,
-    the first crossing of a car-body mode (primary hunting) and of a running-gear mode
-    (secondary) are found too.
+    scan on 100 random coaches (tests/test_derivatives.py). `validated`: steps proved free
+    of crossings from each stable speed (module docstring). With `kinds`, the first
+    crossing of a car-body mode (primary hunting) and of a running-gear one (secondary).
     """
     check_range(speed_range)
     low, high = (float(v) for v in speed_range)
@@ -416,17 +421,12 @@ def critical_speed(
     speeds, growth = _branch_safeguard(vehicle, speeds, growth, sample)
     boundaries = _roots(vehicle.growth, speeds, growth)
     intervals = _intervals(vehicle, low, high, boundaries, bool(growth[0] > 0))
-    crossings = []
-    for (root, rising), after in zip(boundaries, intervals[1:], strict=True):
-        modes = after.modes if rising else _unstable_modes(vehicle, root - SPEED_TOLERANCE)
-        if modes:
-            crossings.append(Crossing(root, rising, modes[0]))
     result = CriticalSpeed(
         vehicle.name,
         vehicle.parameter_set,
         (low, high),
         intervals,
-        crossings,
+        _crossings(vehicle, boundaries, intervals),
         _undamped(vehicle, speeds[[0, -1]]),
     )
     if kinds:
@@ -437,6 +437,16 @@ def critical_speed(
             vehicle, np.union1d(speeds, grid), (low, high), damping_threshold
         )
     return result
+
+
+def _crossings(vehicle, boundaries, intervals):
+    """A Crossing at each refined sign change, with the mode that turns there."""
+    crossings = []
+    for (root, rising), after in zip(boundaries, intervals[1:], strict=True):
+        modes = after.modes if rising else _unstable_modes(vehicle, root - SPEED_TOLERANCE)
+        if modes:
+            crossings.append(Crossing(root, rising, modes[0]))
+    return crossings
 
 
 def _walk(vehicle, low, high, step):
