@@ -7,6 +7,16 @@ The speed structure makes a sweep cheap: A(V) = sum_p V^p A_p with the A_p compu
 so each speed costs a few matrix additions and one eigenvalue solve. Undamped modes
 (neutrally stable, real part zero up to rounding) are reported as such and never counted
 as crossings: see spectrum.solve for the error bound each eigenvalue carries.
+
+The search steps by validated steps (the default): a 20 km/h grid with safeguards
+alone (`validated=False`) can step over an unstable window narrower than the grid (the
+paper fit at conicity 0.446 hunts at 192.8-198.4 km/h, which the grid calls stable:
+tests/linear/test_validated_steps.py), and a verdict must not be wrong. Validated, it
+steps from each stable speed as far as railsym.linear.steps proves no eigenvalue reaches
+the axis (no window of any width there), at least RESOLUTION, and
+samples every RESOLUTION where a mode is nearer the axis than that proof reaches: in a
+stable stretch no unstable window wider than RESOLUTION is missed. Unstable stretches
+keep the grid and its safeguards (no proof is made there).
 """
 
 from __future__ import annotations
@@ -21,8 +31,12 @@ from ..units import KMH, check_speed_range
 from ..vehicle.spectrum import Kind, Stability
 from ..vehicle.vehicle import HUNTING_MAX_HZ
 from .modal import Mode, name_modes
+from .steps import stable_reach
 
 SPEED_TOLERANCE = 0.01 * KMH  # m/s; results are quoted to 0.1 km/h
+#: The validated search's finest step [m/s]: where the proof reaches less, a mode is near
+#: the axis, and the search samples every RESOLUTION (the dense scan's 1 km/h).
+RESOLUTION = 1 * KMH
 #: The default speed range [m/s] of a stability verdict.
 SPEED_RANGE = (5 * KMH, 400 * KMH)
 
@@ -408,24 +422,34 @@ def check_range(speed_range):
 
 
 def critical_speed(
-    vehicle, *, speed_range=SPEED_RANGE, step=20 * KMH, damping_threshold=None, kinds=True
+    vehicle,
+    *,
+    speed_range=SPEED_RANGE,
+    step=20 * KMH,
+    damping_threshold=None,
+    kinds=True,
+    validated=True,
 ) -> CriticalSpeed:
     """Stable and unstable speed intervals in `speed_range` and the crossings between them;
     the linear critical speed is the first onset.
 
-    The growth rate (largest real part beyond rounding; eigenvalues only, of the blocks
-    that depend on speed) is sampled on a grid of `step`, plus a sample wherever a parabola
-    through three neighbouring samples turns to the other side of zero between them; sign
-    changes are then refined by Brent's method to SPEED_TOLERANCE. Inside an unstable
-    stretch where the lead passes from one mode to another, both modes are followed across
-    the interval and a stable window between them, predicted linearly, is sampled.
-    Guarantee: every crossing is found where the stable or unstable stretch it bounds is
-    at least `step` wide, where the growth rate is well described by such a parabola, or
-    where the modes handing over move linearly enough; a narrower window with sharper
-    curvature can be missed (pass a smaller step to look closer). Checked against a 1 km/h
-    scan on 100 random coaches (tests/linear/test_derivatives.py). With `kinds`,
-    the first crossing of a car-body mode (primary hunting) and of a running-gear mode
-    (secondary) are found too.
+    From each stable speed the search steps as far as railsym.linear.steps proves that no
+    eigenvalue reaches the axis (at least RESOLUTION; where a mode is nearer, every
+    RESOLUTION), from an unstable one by `step`; with `validated=False`, the growth rate
+    (largest real part beyond rounding; eigenvalues only, of the blocks that depend on
+    speed) is sampled on a grid of `step` alone. Either way a sample is added wherever a
+    parabola through three neighbouring samples turns to the other side of zero between
+    them (outside proved stretches), and sign changes are refined by Brent's method to
+    SPEED_TOLERANCE. Inside an unstable stretch where the lead passes from one mode to
+    another, both modes are followed across the interval and a stable window between
+    them, predicted linearly, is sampled. Guarantee, validated: in a stable stretch no
+    unstable window wider than RESOLUTION (1 km/h) is missed. On the grid alone: every
+    crossing is found where the stretch it bounds is at least `step` wide, where the
+    growth rate is well described by such a parabola, or where the modes handing over
+    move linearly enough; a narrower window can be missed. Both checked against a 1 km/h
+    scan on 100 random coaches (tests/linear/test_derivatives.py). With `kinds`, the
+    first crossing of a car-body mode (primary hunting) and of a running-gear one
+    (secondary).
 
     Parameters
     ----------
@@ -440,6 +464,10 @@ def critical_speed(
     kinds : bool
         Also find the first crossing of a car-body mode (primary hunting) and of a
         running-gear mode (secondary).
+    validated : bool
+        Step from each stable speed as far as a proof allows that no eigenvalue reaches
+        the axis (docs/validated-steps.md); False: the grid alone, about 4 times cheaper,
+        which can miss an unstable window narrower than `step`.
 
     Returns
     -------
@@ -462,29 +490,25 @@ def critical_speed(
     check_range(speed_range)
     low, high = (float(v) for v in speed_range)
     _check_restrained(vehicle, low, high)
-    speeds = np.unique(np.append(np.arange(low, high, step), high))
+    grid = np.unique(np.append(np.arange(low, high, step), high))
 
     def sample(v):
         """With a damping threshold, grid samples keep their eigenvectors: the least
         damping asks for them at these speeds (one solve each)."""
         return vehicle.spectrum(v, vectors=damping_threshold is not None).growth()
 
+    speeds, proved = _walk(vehicle, low, high, step) if validated else (grid, [])
     growth = np.array([sample(v) for v in speeds])
-    speeds, growth = _safeguard(sample, speeds, growth)
+    speeds, growth = _safeguard(sample, speeds, growth, proved)
     speeds, growth = _branch_safeguard(vehicle, speeds, growth, sample)
     boundaries = _roots(vehicle.growth, speeds, growth)
     intervals = _intervals(vehicle, low, high, boundaries, bool(growth[0] > 0))
-    crossings = []
-    for (root, rising), after in zip(boundaries, intervals[1:], strict=True):
-        modes = after.modes if rising else _unstable_modes(vehicle, root - SPEED_TOLERANCE)
-        if modes:
-            crossings.append(Crossing(root, rising, modes[0]))
     result = CriticalSpeed(
         vehicle.name,
         vehicle.parameter_set,
         (low, high),
         intervals,
-        crossings,
+        _crossings(vehicle, boundaries, intervals),
         _undamped(vehicle, speeds[[0, -1]]),
     )
     if kinds:
@@ -492,14 +516,54 @@ def critical_speed(
     if damping_threshold is not None:
         result.damping_threshold = damping_threshold
         result.threshold_intervals = _threshold_intervals(
-            vehicle, speeds, (low, high), damping_threshold
+            vehicle, np.union1d(speeds, grid), (low, high), damping_threshold
         )
     return result
 
 
-def _safeguard(fn, speeds, values, rounds=3):
+def _crossings(vehicle, boundaries, intervals):
+    """A Crossing at each refined sign change, with the mode that turns there."""
+    crossings = []
+    for (root, rising), after in zip(boundaries, intervals[1:], strict=True):
+        modes = after.modes if rising else _unstable_modes(vehicle, root - SPEED_TOLERANCE)
+        if modes:
+            crossings.append(Crossing(root, rising, modes[0]))
+    return crossings
+
+
+def _walk(vehicle, low, high, step):
+    """Speeds from `low` to `high` [m/s]: from a stable speed, the step proved stable
+    (railsym.linear.steps) where it is at least RESOLUTION, else RESOLUTION (a mode is
+    near the axis: the grid shrinks); from an unstable one, `step`. Also the proved
+    stretches [(a, b)]."""
+    speeds, proved, v, guess = [low], [], low, step
+    while v < high:
+        stable = vehicle.spectrum(v, vectors=True).growth() <= 0
+        reach = _reach(vehicle, v, high - v, guess) if stable else 0.0
+        if reach >= min(RESOLUTION, high - v):
+            proved.append((v, v + reach))
+            guess, v = reach, v + reach
+        else:
+            guess, v = step, min(v + (RESOLUTION if stable else step), high)
+        speeds.append(v)
+    return np.array(speeds), proved
+
+
+def _reach(vehicle, speed, limit, guess):
+    """The step above `speed` proved stable for every speed-dependent block (the others
+    do not move; the vehicle is stable at `speed`)."""
+    reach = limit
+    for k, block in enumerate(vehicle.blocks):
+        if block.speed_dependent and reach > 0:
+            values, vectors, _ = vehicle.block_spectrum(k, speed, vectors=True)
+            reach = stable_reach(block.parts, speed, values, vectors, limit=reach, guess=guess)
+    return reach
+
+
+def _safeguard(fn, speeds, values, proved=(), rounds=3):
     """Add samples where the parabola through three neighbouring samples reaches the other
-    side of zero between them (a window narrower than the grid)."""
+    side of zero between them (a window narrower than the grid), but in `proved`
+    stretches (no crossing there)."""
     for _ in range(rounds):
         extra = []
         for i in range(1, len(speeds) - 1):
@@ -513,7 +577,8 @@ def _safeguard(fn, speeds, values, rounds=3):
                 continue
             turn = (v[0] + v[1]) / 2 - f01 / (2 * a)
             peak = g[0] + f01 * (turn - v[0]) + a * (turn - v[0]) * (turn - v[1])
-            if v[0] < turn < v[2] and (peak > 0) != (g[1] > 0):
+            inside = any(a <= turn <= b for a, b in proved)
+            if v[0] < turn < v[2] and (peak > 0) != (g[1] > 0) and not inside:
                 extra.append(turn)
         before = len(speeds)
         speeds, values = _insert(fn, speeds, values, extra)
