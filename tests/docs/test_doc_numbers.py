@@ -175,11 +175,16 @@ def test_the_documented_ride_table_is_what_ride_prints(tmp_path, capsys):
 BRANCH = DATA / "branch-icf37-s1002-mu0.4"
 
 
+def _distance(p, a, b):
+    """The distance of point p from each segment a[i]-b[i]."""
+    t = np.clip(np.einsum("ij,ij->i", p - a, b - a) / np.einsum("ij,ij->i", b - a, b - a), 0, 1)
+    return np.linalg.norm(a + t[:, None] * (b - a) - p, axis=1)
+
+
 @needs_compiler
 def test_the_stored_branch_is_todays_and_gives_the_documents_events(tmp_path, capsys):
     """docs/nonlinear.md's and the tutorial's figures of the mu 0.4 branch (tori, folds, the Hopf
-    point) are those of the stored branch, whose first 20 orbits a run today repeats to
-    the printed digit."""
+    point) are those of the stored branch, on which the first 20 orbits of a run today lie."""
     code, _, err = run(capsys, "--quiet", "bifurcation", "--model", "icf37", "--params",
                        PAPER_FIT, "--wheel", "S1002", "--rail", "60E1", "--gauge",
                        "indian-broad", "--flange-back", "1600", "--friction", "0.4", "--points",
@@ -189,13 +194,20 @@ def test_the_stored_branch_is_todays_and_gives_the_documents_events(tmp_path, ca
     stored = np.loadtxt(BRANCH / "branch.csv", delimiter=",", skiprows=1)
     # every fresh orbit lies on the stored branch (its speed and amplitude on the polyline
     # through the stored orbits, in units of the Hopf speed and of 1 mm); where along it the
-    # continuation steps depends on its step control, not on the branch
+    # continuation steps depends on its step control (a last-bit change of the start moves
+    # the steps), not on the branch, so an orbit between two stored ones may lie off their
+    # chord by as much as the polyline bends there: the sagitta of the segment's ends (the
+    # distance of each stored orbit from the chord of its neighbours), plus 1e-4
     scale = np.array([553.4, 1.0])
     points, line = fresh[:, :2] / scale, stored[:, :2] / scale
     a, b = line[:-1], line[1:]
+    sagitta = np.zeros(len(line))
+    sagitta[1:-1] = [_distance(line[i], line[i - 1 : i], line[i + 1 : i + 2])[0]
+                     for i in range(1, len(line) - 1)]  # fmt: skip
     for p in points:
-        t = np.clip(np.einsum("ij,ij->i", p - a, b - a) / np.einsum("ij,ij->i", b - a, b - a), 0, 1)
-        assert np.min(np.linalg.norm(a + t[:, None] * (b - a) - p, axis=1)) < 1e-4, p * scale
+        distance = _distance(p, a, b)
+        k = int(np.argmin(distance))
+        assert distance[k] < 1e-4 + max(sagitta[k], sagitta[k + 1]), p * scale
     assert len(stored) == 162  # the 162 orbits the documents describe
     summary = json.loads((BRANCH / "bifurcation.json").read_text())
     events = {(e["kind"], f"{e['speed_km_h']:.1f}") for e in summary["events"]}

@@ -97,8 +97,9 @@ class _Window:
 
 
 def test_mode_that_restabilises(monkeypatch):
+    """A synthetic growth rate (no blocks to prove steps on): the grid alone."""
     monkeypatch.setattr(stability, "_modes", lambda window, v: window.modes(v))
-    result = critical_speed(_Window(), speed_range=(10.0, 120.0), step=1.0)
+    result = critical_speed(_Window(), speed_range=(10.0, 120.0), step=1.0, validated=False)
     assert [round(c.speed, 3) for c in result.crossings] == [50.0, 80.0]
     assert [c.onset for c in result.crossings] == [True, False]
     assert [(round(i.low, 2), round(i.high, 2), i.stable) for i in result.intervals] == [
