@@ -224,6 +224,421 @@ def _critical_speed_rows(model, params, modal):
         "",
     )
 
+
+def _modal(model, params, speed):
+    """The modal rows, each beside numpy.linalg.eig of the full 74 x 74 A in the same rounds
+    (interleaved, so that both see the machine alike): an analysis from a fresh vehicle,
+    set-up included (a vehicle keeps its latest spectra, so repeating an analysis on one
+    vehicle would time the memory), and one at a new speed of a vehicle built once, as a
+    report or a root locus asks (its speed-independent block solved once). Returns the
+    first's time."""
+    A = state_matrix(*model.matrices(params, speed))
+    coach = Vehicle(model, params)
+    speeds = (speed * (1 + 1e-9 * k) for k in itertools.count(1))
+    rounds = [
+        (
+            best(lambda: np.linalg.eig(A), repeat=3, number=20),
+            best(lambda: modes(Vehicle(model, params), speed), repeat=3, number=20),
+            best(lambda: modes(coach, next(speeds)), repeat=3, number=20),
+        )
+        for _ in range(5)
+    ]
+    eig, fresh, built = (min(r[k] for r in rounds) for k in range(3))
+    row(
+        f"modal analysis at one speed with eigenvectors and names, a fresh vehicle (vs "
+        f"numpy.linalg.eig of the full 74 x 74 A): {fresh / eig:.2f} x eig",
+        fresh,
+        eig,
+        "<= 1.1 x eig",
+    )
+    row(
+        f"  at a new speed of a vehicle built once: {built / eig:.2f} x eig",
+        built,
+        eig,
+        "",
+    )
+    return fresh
+
+
+def _curving():
+    """Steady curving of icf37 on S1002/60E1 1676 mm (Shen-Hedrick-Elkins, mu 0.4, table
+    smoothed over 0.5 mm as the CLI's default): one curve from straight track against the
+    linear answer; a sweep of 20 radii continued point to point against the same 20 each
+    from straight track."""
+    from railsym.contact import contact_table, track_setup
+    from railsym.curving.curve import SteadyCurve
+    from railsym.curving.steady import curving_sweep, linear_curving, steady_curving
+    from railsym.nonlinear import NonlinearVehicle
+
+    track = track_setup("indian-broad", rolling_radius_mm=457.5, flange_back_mm=1600)
+    table = contact_table("S1002", "60E1", track)
+    nonlinear = NonlinearVehicle(
+        railsym.load("icf37"), table=table, creep="shen-hedrick-elkins", friction=0.4,
+        contact_smoothing=5e-4,
+    )  # fmt: skip
+    curve = SteadyCurve(600.0, 100.0, 80 * KMH, "left", 1750.0)
+    one = best(lambda: steady_curving(nonlinear, curve), repeat=3)
+    cheap = best(lambda: linear_curving(nonlinear, curve), repeat=3)
+    row("steady curving, one curve (600 m, 100 mm, 80 km/h) from straight track (vs the "
+        "linear answer K x = F xi)", one, cheap, "<= 50 ms")  # fmt: skip
+    radii = np.geomspace(3000.0, 200.0, 20)
+    curves = [SteadyCurve(float(r), 100.0, 80 * KMH, "left", 1750.0) for r in radii]
+    sweep = best(lambda: curving_sweep(nonlinear, curves), repeat=2)
+    alone = best(lambda: [steady_curving(nonlinear, c) for c in curves], repeat=1)
+    row("steady curving, 20 radii 3000-200 m, each continued from the last (vs each from "
+        "straight track)", sweep, alone, "<= 0.5 s")  # fmt: skip
+    two = NonlinearVehicle(
+        railsym.load("icf37"), table=table, creep="shen-hedrick-elkins", friction=0.4,
+        contact_smoothing=5e-4, two_point=True,
+    )  # fmt: skip
+    steady_curving(two, curve)  # its library built and loaded
+    both = best(lambda: steady_curving(two, curve), repeat=3)
+    row("steady curving on two points per wheel (tread and flange), the same curve (vs one "
+        "point)", both, one, "<= 50 ms")  # fmt: skip
+    _curving_sensitivity(nonlinear, curve)
+    _dynamic_curving(nonlinear)
+
+
+def _curving_sensitivity(nonlinear, curve):
+    """The elasticities of the four curving objectives to every parameter in one curve,
+    exact, after the steady solve (vs central differences of +-1e-5, each side a new
+    vehicle re-solved from straight track, as a user of steady_curving would)."""
+    from railsym.curving.results import curving_result
+    from railsym.curving.steady import steady_curving
+    from railsym.studies.curving_sensitivity import curving_sensitivity
+    from railsym.studies.tradeoff import curve_objectives
+
+    solution = steady_curving(nonlinear, curve)
+    found = curving_sensitivity(nonlinear, curve, solution=solution)
+    ours = best(lambda: curving_sensitivity(nonlinear, curve, solution=solution), repeat=5)
+    names = [r.parameter for r in found.objectives["T_gamma"].rows if r.elasticity is not None]
+    start, baseline = time.perf_counter(), None
+    for k, name in enumerate(names):
+        for factor in (1 + 1e-5, 1 - 1e-5):
+            other = _scaled(nonlinear, name, factor)
+            curve_objectives(curving_result(steady_curving(other, curve)))
+        if time.perf_counter() - start > BASELINE_LIMIT_S:
+            break
+        if k == len(names) - 1:
+            baseline = time.perf_counter() - start
+    row(f"curving elasticities, 4 objectives x all {len(names)} differentiable parameters, "
+        "one curve, exact after the solve (vs central differences re-solving each side "
+        "from straight track)", ours, baseline, "<= 50 ms")  # fmt: skip
+
+
+def _scaled(nonlinear, name, factor):
+    """The NonlinearVehicle with a model or creep-law parameter scaled by `factor`."""
+    from railsym.nonlinear import NonlinearVehicle
+
+    law, vehicle = nonlinear.law, nonlinear.linear
+    if name in law.values:
+        law = type(law)(**(law.values | {name: law.values[name] * factor}))
+    else:
+        vehicle = vehicle.with_values({name: vehicle[name] * factor})
+    return NonlinearVehicle(vehicle, table=nonlinear.table, creep=law,
+                            contact_smoothing=nonlinear.contact_smoothing)  # fmt: skip
+
+
+def _dynamic_curving(nonlinear):
+    """20 s of icf37 on the profiles at 80 km/h through straight, 60 m transition, 600 m
+    curve with 100 mm cant, transition, straight: the compiled loop (vs the same run on
+    scipy's DOP853 over the NumPy right-hand side, once)."""
+    from railsym.curving.dynamic import simulate_layout
+    from railsym.curving.layout import TrackLayout
+
+    layout = TrackLayout.curve(radius_m=600.0, cant_mm=100.0, cant_base_mm=1750.0,
+                               transition_m=60.0, straight_m=50.0, curve_m=300.0)  # fmt: skip
+    options = {"speed": 80 * KMH, "duration": 20.0, "kick": 0.0}
+    simulate_layout(nonlinear, layout, **options)  # the library built and loaded
+    ours = best(lambda: simulate_layout(nonlinear, layout, **options), repeat=3)
+    numpy = best(lambda: simulate_layout(nonlinear, layout, method="DOP853", **options), repeat=1)
+    what = ("dynamic curving, 20 s of icf37 on S1002/60E1 through a 600 m curve at 80 km/h, "
+            "compiled (vs scipy DOP853 on the NumPy right-hand side)")  # fmt: skip
+    row(what, ours, numpy, "<= 1 s")
+
+
+def _tradeoff(nonlinear_only=False):
+    """The stability-curving trade-off of icf37 on S1002/60E1 1676 mm (as
+    docs/stability-curving.md): 200 designs of primary longitudinal and lateral stiffness
+    (0.3 to 3 times), the linear critical speed and the nonlinear steady curving in one
+    curve (600 m, 75 mm deficiency, 100 km/h), on 2 workers; against the same designs'
+    critical speeds alone (no curve) in one process, and with the linear curving; then the
+    nonlinear critical speed's row (_nonlinear_tradeoff)."""
+    from railsym.contact.quasilinear import linear_contact, with_contact
+    from railsym.curving.curve import SteadyCurve
+    from railsym.nonlinear.system import Contact, Profiles
+    from railsym.studies.tradeoff import design_factors, tradeoff
+
+    profiles = Profiles("S1002", "60E1", "indian-broad", flange_back_mm=1600)
+    base = railsym.load("icf37")
+    table = profiles.table(base)
+    coach = with_contact(base, linear_contact(table, amplitude_mm=3.0, method="klingel"))
+    contact = Contact(profiles=profiles, creep="shen-hedrick-elkins", friction=0.4,
+                      surface=None, smoothing=5e-4)  # fmt: skip
+    curve = SteadyCurve.with_deficiency(radius_m=600.0, deficiency_mm=75.0, speed=100 * KMH,
+                                        cant_base_mm=1750.0)  # fmt: skip
+    vary = {"primary_longitudinal_stiffness": (0.3, 3.0), "primary_lateral_stiffness": (0.3, 3.0)}
+    given = {"vary": vary, "points": 200, "curves": [curve], "contact": contact,
+             "speed_range": (5 * KMH, 600 * KMH), "refine": 0}  # fmt: skip
+    if nonlinear_only:
+        return _nonlinear_tradeoff(base, contact, given)
+    start = time.perf_counter()
+    found = tradeoff(coach, workers=2, **given)
+    ours = time.perf_counter() - start
+    start = time.perf_counter()
+    for factors in design_factors(vary, 200):
+        critical_speed(coach.scaled(factors), speed_range=given["speed_range"], kinds=False)
+    alone = time.perf_counter() - start
+    row(f"stability-curving trade-off, icf37, 200 designs (2 stiffnesses), linear critical "
+        f"speed + nonlinear curving in one curve, 2 workers ({len(found.front)} on the front; "
+        "vs the same critical speeds alone, no curve, 1 process)", ours, alone,
+        "<= 20 s")  # fmt: skip
+    start = time.perf_counter()
+    tradeoff(coach, workers=2, linear=True, **given)
+    linear = time.perf_counter() - start
+    row("  the same with the linear curving (K x = F xi), 2 workers (vs the nonlinear, "
+        "2 workers)", linear, ours, "")  # fmt: skip
+    start = time.perf_counter()
+    refined = tradeoff(coach, workers=2, **(given | {"points": 16, "refine": None}))
+    seconds = time.perf_counter() - start
+    row(f"  16 sampled designs refined about their front (the document's: {len(refined.rows)} "
+        f"designs, {len(refined.front)} on the front), 2 workers (vs the 200-design study)",
+        seconds, ours, "")  # fmt: skip
+    _nonlinear_tradeoff(base, contact, given)
+
+
+#: Designs of the nonlinear trade-off's row: the issue's 200 would take the bench 15 min.
+NONLINEAR_DESIGNS = 20
+
+
+def _nonlinear_tradeoff(base, contact, given):
+    """The trade-off with the nonlinear critical speed (`railsym tradeoff --nonlinear`:
+    the fold from a ramp's cycle per design, on the profiles smoothed over 0.1 mm, from
+    the Hopf point in 5-1000 km/h: the default set's is at 845 km/h), NONLINEAR_DESIGNS
+    designs of the same two stiffnesses on 2 workers, on the vehicle with its typed
+    contact values as the command takes it; its time a design and the 200 designs of the
+    issue's target extrapolated from it (linear in the designs); against the same designs
+    with the linear critical speed."""
+    from dataclasses import replace
+
+    from railsym.studies.tradeoff import tradeoff
+
+    fold = replace(contact, smoothing=1e-4)
+    given = given | {"points": NONLINEAR_DESIGNS, "speed_range": (5 * KMH, 1000 * KMH)}
+    start = time.perf_counter()
+    found = tradeoff(base, workers=2, nonlinear=fold, **given)
+    ours = time.perf_counter() - start
+    start = time.perf_counter()
+    tradeoff(base, workers=2, **given)
+    linear = time.perf_counter() - start
+    designs = len(found.rows)
+    stated = sum(r.critical_speed_km_h is not None for r in found.rows)
+    each = ours / designs
+    row(f"stability-curving trade-off with the nonlinear critical speed (the fold), icf37, "
+        f"{designs} designs (2 stiffnesses), nonlinear curving in one curve, 2 workers: "
+        f"{each:.2f} s a design, {stated} of {designs} folds stated, {len(found.front)} on the "
+        f"front; EXTRAPOLATED to 200 designs: {200 * each / 60:.1f} min (vs the same designs "
+        "with the linear critical speed, 2 workers)", ours, linear,
+        "200 designs <= 10 min")  # fmt: skip
+
+
+def _ride(model, params, speed):
+    """One speed, 1000 frequencies, three floor points, both directions: the ride path
+    against a per-frequency numpy.linalg.solve loop and the time-domain simulation."""
+    from railsym.ride_quality import response as track_response
+
+    count = 1000
+    ours = best(lambda: track_response.ride(Vehicle(model, params), speed, "fra-4", count=count))
+    coach = Vehicle(model, params)
+    where = track_response.layout(coach)
+    points = track_response.default_points(coach)
+    f = track_response.frequencies(count=count)
+
+    def naive():
+        M, C, K = model.matrices(params, speed)
+        Fd, Fv = model.input_matrices(params)
+        rows = track_response.output_rows(where, points, M.shape[0]).reshape(-1, M.shape[0])
+        E = track_response._excitation(
+            where.channel, (where.x.max() - where.x) / speed, 2 * np.pi * f
+        )
+        rails = track_spectra.SPECTRA["fra-4"].rail_spectra(2 * np.pi * f / speed)
+        out = []
+        for k, fk in enumerate(f):
+            w = 2 * np.pi * fk
+            H = np.linalg.solve(K - w**2 * M + 1j * w * C, (Fd + 1j * w * Fv) @ E[k])
+            Y = -(w**2) * rows @ H
+            out.append(np.einsum("or,rs,os->o", Y, rails[k], Y.conj()).real)
+        return out
+
+    loop = best(naive, repeat=3)
+    start = time.perf_counter()
+    track_response.time_domain_rms(coach, speed, "fra-4", length=3000.0)
+    simulated = time.perf_counter() - start
+    row(
+        f"ride at one speed, {count} frequencies 0.1-30 Hz, 3 points x 2 directions, PSDs and "
+        "indices (vs a per-frequency numpy.linalg.solve loop)",
+        ours,
+        loop,
+        "<= 50 ms",
+    )
+    row(
+        "  the same RMS from a time-domain simulation (scipy lsim, 3 km of track)",
+        ours,
+        simulated,
+        "",
+    )
+
+
+def _nonlinear():
+    """The nonlinear vehicle (railsym.nonlinear): icf37 with its 8 contacts on S1002/60E1
+    (Indian broad gauge) and Polach creep. Its right-hand side compiled (timed inside C)
+    against the NumPy one; 10 s at 200 km/h and 32 speeds, 10 s each, on the compiled
+    Dormand-Prince loop against scipy.integrate.solve_ivp on the NumPy right-hand side."""
+    from scipy.integrate import solve_ivp
+
+    from railsym.contact import contact_table, track_setup
+    from railsym.nonlinear import NonlinearVehicle, simulate, simulate_speeds
+    from railsym.nonlinear.compiled import CompiledVehicle
+    from railsym.nonlinear.inputs import SpeedProfile
+    from railsym.nonlinear.simulate import Drive, absolute_tolerance, initial_state
+
+    setup = track_setup(
+        "indian-broad", flange_back_mm=1600, inclination="1:40", rolling_radius_mm=457.5
+    )
+    table = contact_table("S1002", "60E1", setup)
+    coach = NonlinearVehicle(railsym.load("icf37", PAPER_FIT), table=table, creep="polach")
+    x = initial_state(coach, 3e-3)
+    drive = Drive(coach, SpeedProfile(200 * KMH, 200 * KMH, 10.0))
+    compiled = CompiledVehicle(coach)
+    compiled.drive(drive)
+    ours = min(compiled.seconds_per_evaluation(0.0, x) for _ in range(5))
+    numpy_rhs = best(lambda: drive(0.0, x), number=200)
+    row(
+        "nonlinear right-hand side, icf37, 8 contacts on profiles, Polach: compiled C, "
+        "timed inside C (vs the NumPy right-hand side)",
+        ours,
+        numpy_rhs,
+        "<= 10 us",
+    )
+    ours = best(lambda: simulate(coach, speed=200 * KMH, duration=10.0, kick=3e-3), repeat=3)
+
+    def baseline():
+        times = np.arange(2001) / 200.0
+        solve_ivp(
+            drive,
+            (0.0, 10.0),
+            x,
+            method="DOP853",
+            t_eval=times,
+            rtol=1e-6,
+            atol=absolute_tolerance(coach.n, 1e-6),
+        )
+
+    row(
+        "10 s of icf37 at 200 km/h, 3 mm kick, rtol 1e-6, 200 samples/s: compiled loop "
+        "(vs solve_ivp DOP853 on the NumPy right-hand side)",
+        ours,
+        best(baseline, repeat=1),
+        "<= 0.5 s",
+    )
+    speeds = np.linspace(100, 400, 32) * KMH
+    start = time.perf_counter()
+    simulate_speeds(coach, speeds, duration=10.0, kick=3e-3)
+    ours = time.perf_counter() - start
+    row(
+        "32 speeds 100-400 km/h, 10 s each, one after the other on the compiled loop (vs "
+        "32 x the solve_ivp baseline, extrapolated from the one above)",
+        ours,
+        32 * best(baseline, repeat=1),
+        "<= 8 s",
+    )
+
+
+#: The ramp rows' START [km/h] and kick [m]: where the kick hunts, so that the ramp starts on
+#: a cycle (railsym.nonlinear_critical_speed refuses one that does not). A 3 mm kick at 450
+#: km/h dies out on icf37 (the row once timed that ramp: "hunting stops at 449.0 km/h").
+RAMPS = {
+    "restrained wheelset": dict(ramp_from=250, kick=3e-3),
+    "icf37": dict(ramp_from=450, kick=5e-3),
+}
+
+
+#: The fold rows' ramp (5 km/h per s from `ramp_from` after `kick`) and their baseline, the
+#: slow ramp (`slow`: from, to [km/h], rate [km/h per s]); each kick hunts at its START.
+FOLDS = {
+    "restrained wheelset": dict(ramp_from=250, kick=3e-3, slow=(200, 150, 0.25)),
+    "icf37": dict(ramp_from=450, kick=5e-3, slow=(350, 240, 0.0625)),
+}
+
+
+def wheelset_on_profiles():
+    """The restrained wheelset on S1002/60E1 (1435 mm, 1:40), Kalker's linear law."""
+    from railsym.contact import contact_table, track_setup
+    from railsym.nonlinear import NonlinearVehicle
+
+    setup = track_setup("standard", inclination="1:40", rolling_radius_mm=457.5)
+    return NonlinearVehicle(
+        railsym.load("wheelset_restrained"), table=contact_table("S1002", "60E1", setup)
+    )
+
+
+def icf37_on_profiles():
+    """icf37's earlier fit on S1002/60E1 (1676/1600 mm, 1:40), Shen-Hedrick-Elkins at mu
+    0.4, its table smoothed over the bifurcation command's default width."""
+    from railsym.cli.bifurcation import CONTACT_SMOOTHING_MM
+    from railsym.contact import contact_table, track_setup
+    from railsym.nonlinear import NonlinearVehicle
+
+    setup = track_setup(
+        "indian-broad", flange_back_mm=1600, inclination="1:40", rolling_radius_mm=457.5
+    )
+    return NonlinearVehicle(
+        railsym.load("icf37", PAPER_FIT),  # its Hopf point below 600 km/h (README)
+        table=contact_table("S1002", "60E1", setup),
+        creep="shen-hedrick-elkins",
+        friction=0.4,
+        contact_smoothing=CONTACT_SMOOTHING_MM * 1e-3,
+    )
+
+
+def ramp_answer(vehicle, start, *, ramp_from, kick):
+    """The ramp method's answer (railsym.nonlinear_critical_speed, method 'ramp'): 1 km/h
+    per s from `ramp_from` to 100 km/h after a `kick` [m], once a run of that kick at
+    `ramp_from` hunts (InputError otherwise); `start`: (Hopf, linear CriticalSpeed)."""
+    from railsym.hunting import nonlinear_critical_speed
+
+    speeds = (ramp_from * KMH, 100 * KMH)
+    return nonlinear_critical_speed(
+        vehicle, method="ramp", start=start, speeds=speeds, rate=1 * KMH, kick=kick
+    )
+
+
+def _bifurcation():
+    """Branches of limit cycles and the ramp method beside them: the restrained wheelset,
+    whose branch reaches its fold, and icf37, 40 orbits (wheelset_on_profiles,
+    icf37_on_profiles)."""
+    wheelset = wheelset_on_profiles()
+    _branch_rows(
+        "restrained wheelset",
+        wheelset,
+        points=110,
+        amplitude=2e-5,
+        excite=(150, 400, 1, 1e-3),
+    )
+    coach = icf37_on_profiles()
+    _branch_rows("icf37", coach, points=40, amplitude=5e-5, excite=(300, 560, 10, 5e-3))
+    _fold_rows("restrained wheelset", wheelset, **FOLDS["restrained wheelset"])
+    _fold_rows("icf37", coach, **FOLDS["icf37"])
+    _nonlinear_study_row()
+
+
+def _nonlinear_study_row():
+    """A nonlinear study's rows (the fold from a ramp's cycle per set: railsym study
+    --nonlinear) against the same sets by whole branches from the Hopf point (railsym
+    sweep --nonlinear), one process each: the restrained wheelset on S1002/60E1, five yaw
+    stiffnesses 4-10 MN m/rad. CPU time."""
+    from railsym.hunting.continuation import Settings
+    from railsym.nonlinear.system import Contact, Profiles
     from railsym.studies import study
     from railsym.studies.nonlinear import Case, FoldRows, nonlinear_sweep
 
