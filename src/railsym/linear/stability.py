@@ -34,6 +34,10 @@ from .modal import Mode, name_modes
 from .steps import stable_reach
 
 SPEED_TOLERANCE = 0.01 * KMH  # m/s; results are quoted to 0.1 km/h
+#: Brent's relative tolerance on a crossing: far below SPEED_TOLERANCE, so that the crossing
+#: is a smooth function of the parameters whatever bracket the steps gave it (central
+#: differences of the critical speed; the same Hopf start from either search).
+ROOT_TOLERANCE = 1e-10
 #: The validated search's finest step [m/s]: where the proof reaches less, a mode is near
 #: the axis, and the search samples every RESOLUTION (the dense scan's 1 km/h).
 RESOLUTION = 1 * KMH
@@ -295,7 +299,7 @@ def _roots(fn, speeds, values):
     out = []
     for a, b, fa, fb in zip(speeds[:-1], speeds[1:], values[:-1], values[1:], strict=True):
         if (fa <= 0) != (fb <= 0):
-            root = brentq(fn, a, b, xtol=SPEED_TOLERANCE) if np.isfinite(fa + fb) else b
+            root = brentq(fn, a, b, xtol=ROOT_TOLERANCE * b) if np.isfinite(fa + fb) else b
             out.append((float(root), bool(fb > 0)))
     return out
 
