@@ -470,7 +470,7 @@ def critical_speed(
         running-gear mode (secondary).
     validated : bool
         Step from each stable speed as far as a proof allows that no eigenvalue reaches
-        the axis (docs/validated-steps.md); False: the grid alone, about 4 times cheaper,
+        the axis (docs/validated-steps.md); False: the grid alone, about 3 times cheaper,
         which can miss an unstable window narrower than `step`.
 
     Returns
