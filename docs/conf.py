@@ -54,7 +54,7 @@ def _skip_top_level_names(app, what, name, obj, skip, options):
 
 
 def setup(app):
-    # The tutorial's profile file is a ```csv block (tests/test_tutorial.py reads it by
+    # The tutorial's profile file is a ```csv block (tests/docs/test_tutorial.py reads it by
     # that name); Pygments has no CSV lexer, so it is shown as text.
     from pygments.lexers.special import TextLexer
     from sphinx.highlighting import lexers

@@ -300,7 +300,7 @@ def test_the_python_page_lists_the_public_api():
 
 
 #: The pages whose ```python blocks are examples to run (the tutorial's is a model file,
-#: which tests/test_tutorial.py generates; building-blocks.md's are fragments of one).
+#: which tests/docs/test_tutorial.py generates; building-blocks.md's are fragments of one).
 EXAMPLE_PAGES = ["README.md", "docs/python.md", "docs/nonlinear.md"]
 
 

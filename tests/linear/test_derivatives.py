@@ -250,7 +250,7 @@ def search_mismatches(count, seed=11):
     """{validated: [(coach, its crossings, the scan's)]} where the search (on the 20 km/h
     grid, and validated) disagrees with a 1 km/h scan, over `count` random ICF coaches
     (suspension +/-30 %, conicity 0.05-0.4; the first 100 are the suite's). By hand:
-    python -c "import sys; sys.path.insert(0, 'tests'); import test_derivatives as t;
+    python -c "import sys; sys.path[:0] = ['tests', 'tests/linear']; import test_derivatives as t;
     print(t.search_mismatches(1000))"."""
     model = load("icf37")
     base = model.default_parameters()

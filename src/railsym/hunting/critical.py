@@ -53,7 +53,7 @@ METHODS = ("fold", "branch", "ramp", "excitation")
 #: Default width [mm] over which the contact table is smoothed for a branch
 #: (railsym.nonlinear.geometry.smoothed): it lets the continuation pass S1002's contact
 #: jump and moves icf37's Hopf point on S1002/60E1 by 0.06 % (0.2 mm: 0.24 %; tested
-#: below 0.1 % in tests/test_bifurcation.py). That the fold does not depend on it (two
+#: below 0.1 % in tests/hunting/test_bifurcation.py). That the fold does not depend on it (two
 #: widths agreeing) is not shown yet (README).
 BRANCH_SMOOTHING_MM = 0.1
 #: What each method takes beyond the vehicle, the speed range and the start point.
