@@ -464,3 +464,33 @@ def test_a_report_solves_each_block_once_per_speed(tmp_path):
     assert max(dependent.values()) == 1, [k for k, n in dependent.items() if n > 1][:5]
     fixed = {key: n for key, n in coach.solves.items() if key[1] is None}
     assert all(n == 1 for n in fixed.values())
+
+
+def _shipped(pyproject):
+    """{folder: package-data patterns} of what an installed (non-editable) railsym holds."""
+    setup = pyproject["tool"]["setuptools"]
+    folders = {ROOT / "src" / "railsym" / p.partition(".")[2].replace(".", "/"): p for p in
+               setup["packages"] if p.startswith("railsym.") or p == "railsym"}  # fmt: skip
+    folders[ROOT / "src" / "railsym"] = "railsym"
+    folders[ROOT / "generated"] = "railsym_generated"
+    data = setup["package-data"]
+    return {f: data.get(p, []) for f, p in folders.items() if p in setup["packages"]}
+
+
+def test_a_wheel_ships_every_room_and_its_data():
+    """An editable install finds every folder; a wheel holds only the packages and data
+    pyproject lists (the hunting and curving rooms were once left out of it)."""
+    import fnmatch
+    import tomllib
+
+    shipped = _shipped(tomllib.loads((ROOT / "pyproject.toml").read_text()))
+    for folder in [SRC, *(d for d in SRC.rglob("*") if d.is_dir()), ROOT / "generated"]:
+        files = [f for f in folder.iterdir() if f.is_file() and f.suffix != ".pyc"]
+        if "__pycache__" in folder.parts or not files:
+            continue
+        assert folder in shipped, f"{folder.relative_to(ROOT)} is in no package of pyproject"
+        for f in files:
+            if f.suffix != ".py":
+                assert any(fnmatch.fnmatch(f.name, p) for p in shipped[folder]), (
+                    f"{f.relative_to(ROOT)} is not in the package-data of pyproject"
+                )
