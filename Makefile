@@ -25,11 +25,13 @@ regenerate: $(STAMP)
 # runs one room's tests (tests/<room>/: a room of src/railsym, generator, house, docs, cli).
 ROOMS := $(notdir $(patsubst %/,%,$(filter-out tests/data/ tests/__pycache__/,$(wildcard tests/*/))))
 TESTS := $(if $(ROOM),$(if $(filter $(ROOM),$(ROOMS)),tests/$(ROOM),$(error ROOM=$(ROOM) is no test room; the rooms: $(ROOMS))))
+# The tests run on every core (pytest-xdist); PARALLEL= runs them in one process.
+PARALLEL ?= -n auto --dist worksteal
 test: $(STAMP)
-	$(PY) -m pytest $(TESTS)
+	$(PY) -m pytest $(PARALLEL) $(TESTS)
 
 test-fast: $(STAMP)
-	$(PY) -m pytest -m "not slow" $(TESTS)
+	$(PY) -m pytest $(PARALLEL) -m "not slow" $(TESTS)
 
 # The nonlinear tests once more on the NumPy path a machine without a C compiler takes
 # (CI runs it after make test: the two paths must give the same answers).
@@ -39,7 +41,7 @@ NONLINEAR_TESTS := $(wildcard tests/nonlinear/test_nonlinear*.py tests/hunting/t
 	tests/present/test_hunting_report.py tests/nonlinear/test_two_point.py \
 	$(foreach t,bifurcation nonlinear_study en14363 hunting_report two_point,tests/cli/test_$(t)_cli.py))
 test-numpy: $(STAMP)
-	CC=/nonexistent $(PY) -m pytest -p no:warnings $(NONLINEAR_TESTS)
+	CC=/nonexistent $(PY) -m pytest $(PARALLEL) -p no:warnings $(NONLINEAR_TESTS)
 
 # The lint gate: ruff's rules and its formatting (generated/ is checked, not reformatted).
 lint: $(STAMP)

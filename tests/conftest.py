@@ -16,7 +16,15 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 DATA = Path(__file__).resolve().parent / "data"
 sys.path.insert(0, str(ROOT))
-os.environ["RAILSYM_CACHE"] = tempfile.mkdtemp(prefix="railsym-test-cache-")
+# The workers of one run (pytest-xdist, make test) share one cache: a library is built once
+# (the build writes a temporary file and renames it, so two workers never see half of one).
+_RUN = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+if _RUN:
+    _LIBRARIES = Path(tempfile.gettempdir()) / f"railsym-test-cache-{_RUN}"
+    _LIBRARIES.mkdir(exist_ok=True)
+    os.environ["RAILSYM_CACHE"] = str(_LIBRARIES)
+else:
+    os.environ["RAILSYM_CACHE"] = tempfile.mkdtemp(prefix="railsym-test-cache-")
 
 # One BLAS thread, as the command line runs: importing railsym.cli sets it before NumPy
 # loads (the matrices are small; on two cores a second thread only contends, e.g.
