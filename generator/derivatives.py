@@ -13,6 +13,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import sympy as sp
 
@@ -85,8 +86,16 @@ def _derived_totals(model, params):
 
 def _total_derivative(expr, symbol, totals, free=None):
     free = expr.free_symbols if free is None else free
-    out = sp.diff(expr, symbol)
+    out = _diff(expr, symbol)
     for derived, by_parameter in totals.items():
         if derived in free and by_parameter[symbol] != 0:
-            out += sp.diff(expr, derived) * by_parameter[symbol]
+            out += _diff(expr, derived) * by_parameter[symbol]
     return out if out != 0 else sp.Integer(0)
+
+
+@cache
+def _diff(expr, symbol):
+    """d expr / d symbol, remembered: an entry is differentiated by a derived quantity once
+    for every parameter that quantity depends on, and the same entries come again in the
+    NumPy module's curve derivatives and the nonlinear module's stiffness derivatives."""
+    return sp.diff(expr, symbol)

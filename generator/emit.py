@@ -61,6 +61,23 @@ class PyPrinter(PythonCodePrinter):
         return print_integer_power(self, expr) or super()._print_Pow(expr, rational)
 
 
+class Memoised:
+    """A printer that prints each expression once: a render prints many expressions more
+    than once (a contact's right-hand-side steps are among its value steps), and SymPy's
+    code printers reset their state on every call, so the text depends on the expression
+    alone (SymPy's == tells apart 0.5 and 1/2, and symbols of other assumptions)."""
+
+    def __init__(self, printer):
+        self.printer = printer
+        self._printed = {}
+
+    def doprint(self, expr):
+        text = self._printed.get(expr)
+        if text is None:
+            text = self._printed[expr] = self.printer.doprint(expr)
+        return text
+
+
 # Where a long expression may be broken: after a space, after a lone '*' (not inside
 # '**') and after '/'. Inside brackets (Python) or anywhere (C) a newline there is legal.
 _BREAK = re.compile(r"(?<= )|(?<=[^*]\*)(?=[^*])|(?<=/)")
@@ -517,15 +534,16 @@ def render(derivation: Derivation, digest: str, inputs) -> dict:
     )
     env = template_environment()
     shared = _backend_blocks(derivation)
+    python = Memoised(PyPrinter())
     files = {
         ".py": env.get_template("numpy_module.py.j2").render(
             **common,
-            **_code_context(derivation, PyPrinter(), True, shared),
-            **curve_derivatives(derivation, shared[1], PyPrinter()),
+            **_code_context(derivation, python, True, shared),
+            **curve_derivatives(derivation, shared[1], python),
             **drawing_context(model),
         ),
         ".c": env.get_template("c_module.c.j2").render(
-            **common, **_code_context(derivation, CPrinter(), False, shared)
+            **common, **_code_context(derivation, Memoised(CPrinter()), False, shared)
         ),
         ".tex": latex.render(env, derivation, common),
         ".json": metadata(derivation, digest, inputs).to_json(),

@@ -17,6 +17,7 @@ from .emit import (
     GENERATOR_COMMAND,
     MATRIX_CODES,
     CPrinter,
+    Memoised,
     derivative_context,
     index_tables,
     print_integer_power,
@@ -48,7 +49,7 @@ def _coordinate_symbols(derivation):
 def _context(derivation, printer, python, parts):
     """What one template prints: statements for every block of expressions."""
     model = derivation.model
-    blocks, kinematics, (constants, flags) = parts
+    suspension, blocks, kinematics, (constants, flags) = parts
     code = printer.doprint
 
     def statement(target, expr, indent=4):
@@ -60,7 +61,7 @@ def _context(derivation, printer, python, parts):
     ]
     used, derived = used_quantities(model, term_exprs)
     c_used, c_derived = used_quantities(model, [e for *_, e in constants])
-    more = _derivatives(derivation, blocks, constants, printer) if python else {}
+    more = _derivatives(derivation, (suspension, blocks), constants, printer) if python else {}
     terms = dict(
         used=used,
         derived=[statement(d.name, d.expr) for d in derived],
@@ -135,12 +136,12 @@ def _pose_context(derivation, kinematics, statement, python):
     )
 
 
-def _derivatives(derivation, blocks, constants, printer):
+def _derivatives(derivation, suspension, constants, printer):
     """What the NumPy module prints of the exact parameter derivatives of the stiffness
     terms' entries and of the contacts' constants (flattened contact by contact): a
     steady state's sensitivity, railsym.curving.derivatives (the mass and damping do not
-    act at rest)."""
-    terms = nc.suspension_terms(derivation)
+    act at rest). `suspension`: the suspension terms and their blocks."""
+    terms, blocks = suspension
     stiffness = [
         (b.offset + k, terms[b.index].entries[(i, j)], label)
         for b in blocks
@@ -163,6 +164,7 @@ def render(derivation, digest: str, inputs) -> dict:
     terms = nc.suspension_terms(derivation)
     coords = [c.name for c in derivation.coordinates]
     parts = (
+        terms,
         term_blocks(terms, coords, coords),
         nc.contact_kinematics(model),
         nc.contact_constants(model),
@@ -181,8 +183,8 @@ def render(derivation, digest: str, inputs) -> dict:
         sympy_version=sp.__version__,
     )
     env = template_environment()
-    python = _context(derivation, ArrayPrinter(), True, parts)
-    c = _context(derivation, CPrinter(), False, parts)
+    python = _context(derivation, Memoised(ArrayPrinter()), True, parts)
+    c = _context(derivation, Memoised(CPrinter()), False, parts)
     return {
         "_nonlinear.py": env.get_template("nonlinear_module.py.j2").render(**common, **python),
         "_nonlinear.c": env.get_template("nonlinear_module.c.j2").render(**common, **c),

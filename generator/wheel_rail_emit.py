@@ -15,7 +15,7 @@ from __future__ import annotations
 import sympy as sp
 
 from . import wheel_rail as wr
-from .emit import GENERATOR_COMMAND, CPrinter, template_environment, wrap
+from .emit import GENERATOR_COMMAND, CPrinter, Memoised, template_environment, wrap
 from .nonlinear_emit import ArrayPrinter
 
 NAME = "wheel_rail"
@@ -88,10 +88,10 @@ def _statements(steps, printer, python, indent):
     ]
 
 
-def _contact(law, printer, python, *, two_point=False):
-    """The printed parts of one law's contact functions (of a wheel on two points with
-    `two_point`): the steps for the outputs alone, the further steps for the Jacobian,
-    and the results."""
+def _contact_parts(law, *, two_point=False):
+    """The symbolic parts of one law's contact functions (of a wheel on two points with
+    `two_point`), built once for both backends: the steps for the outputs alone, the
+    further steps for the Jacobian, the steps of the right-hand side, and the results."""
     s = wr.Symbols.make(two_point=two_point)
     tape, outputs = (wr.two_point_contact if two_point else wr.contact)(law, s)
     jacobian = wr.contact_jacobian(tape, outputs, s)
@@ -99,55 +99,95 @@ def _contact(law, printer, python, *, two_point=False):
     value_steps = tape.needed(values)
     both = tape.needed(values + [e for *_, e in jacobian])
     computed = {sym for sym, _ in value_steps}
-    more = [(sym, e) for sym, e in both if sym not in computed]
     # what the right-hand side needs of a contact: its generalised forces and the normal
     # force the lift check reads (the rest is for histories and tests)
     rhs = [outputs[k] for k in (*wr.OUTPUTS[: len(wr.POSE)], "normal_unclipped")]
-    rhs_steps = tape.needed(rhs)
+    return dict(
+        law=law,
+        two_point=two_point,
+        values=values,
+        jacobian=jacobian,
+        value_steps=value_steps,
+        both=both,
+        more=[(sym, e) for sym, e in both if sym not in computed],
+        rhs=rhs,
+        rhs_steps=tape.needed(rhs),
+        sensitivity=None if two_point else _sensitivity_parts(law),
+    )
+
+
+def _contact(parts, printer, python):
+    """The printed parts of one law's contact functions (_contact_parts)."""
+    law, two_point, values = parts["law"], parts["two_point"], parts["values"]
+    jacobian = parts["jacobian"]
     indent = 8 if python else 4
     sources = _sources(python, two_point=two_point)
-    out = _sensitivity(law, printer, sources) if python and not two_point else {}
+    out = _sensitivity(parts["sensitivity"], printer, sources) if python and not two_point else {}
     return out | dict(
         name=("two_point_" if two_point else "") + identifier(law.name),
         law=law,
         two_point=two_point,
-        reads=_reads(value_steps, values, sources, law),
-        jacobian_reads=_reads(both, values + [e for *_, e in jacobian], sources, law),
-        value_steps=_statements(value_steps, printer, python, indent),
-        rhs_reads=_reads(rhs_steps, rhs, sources, law),
-        rhs_steps=_statements(rhs_steps, printer, python, indent),
-        rhs=[printer.doprint(v) for v in rhs],
-        derivative_steps=_statements(more, printer, python, indent),
+        reads=_reads(parts["value_steps"], values, sources, law),
+        jacobian_reads=_reads(parts["both"], values + [e for *_, e in jacobian], sources, law),
+        value_steps=_statements(parts["value_steps"], printer, python, indent),
+        rhs_reads=_reads(parts["rhs_steps"], parts["rhs"], sources, law),
+        rhs_steps=_statements(parts["rhs_steps"], printer, python, indent),
+        rhs=[printer.doprint(v) for v in parts["rhs"]],
+        derivative_steps=_statements(parts["more"], printer, python, indent),
         outputs=[printer.doprint(v) for v in values],
         jacobian=[(i, j, printer.doprint(e)) for i, j, e in jacobian],
     )
 
 
-def _sensitivity(law, printer, sources):
-    """The printed parts of one law's contact sensitivity (NumPy only: a steady state's
+def _sensitivity_parts(law):
+    """The symbolic parts of one law's contact sensitivity (NumPy only: a steady state's
     parameter sensitivity evaluates it once, railsym.curving.derivatives)."""
     s = wr.Symbols.make()
     tape, outputs, entries = wr.contact_sensitivity(law, s)
     values = [outputs[k] for k in wr.OUTPUTS]
-    steps = tape.needed(values + [e for *_, e in entries])
     return dict(
-        sensitivity_reads=_reads(steps, values + [e for *_, e in entries], sources, law),
-        sensitivity_steps=_statements(steps, printer, True, 8),
-        sensitivity_outputs=[printer.doprint(v) for v in values],
-        sensitivity=[(i, j, printer.doprint(e)) for i, j, e in entries],
-        sensitivity_columns=len(wr.sensitivity_inputs(law, s)),
+        law=law,
+        values=values,
+        entries=entries,
+        steps=tape.needed(values + [e for *_, e in entries]),
+        columns=len(wr.sensitivity_inputs(law, s)),
     )
 
 
-def _creep(law, printer, python):
-    """The printed parts of one law on its own (its forces and their Jacobian)."""
+def _sensitivity(parts, printer, sources):
+    """The printed parts of one law's contact sensitivity (_sensitivity_parts)."""
+    values, entries, steps = parts["values"], parts["entries"], parts["steps"]
+    return dict(
+        sensitivity_reads=_reads(steps, values + [e for *_, e in entries], sources, parts["law"]),
+        sensitivity_steps=_statements(steps, printer, True, 8),
+        sensitivity_outputs=[printer.doprint(v) for v in values],
+        sensitivity=[(i, j, printer.doprint(e)) for i, j, e in entries],
+        sensitivity_columns=parts["columns"],
+    )
+
+
+def _creep_parts(law):
+    """The symbolic parts of one law on its own (its forces and their Jacobian), built
+    once for both backends."""
     tape, variables, _, _, forces = wr.creep_law(law)
     jacobian = [
         (i, j, tape.derivative(f, v)) for i, f in enumerate(forces) for j, v in enumerate(variables)
     ]
     jacobian = [(i, j, e) for i, j, e in jacobian if e != 0]
     results = [*forces, *(e for *_, e in jacobian)]
-    steps = tape.needed(results)
+    return dict(
+        law=law,
+        variables=variables,
+        forces=forces,
+        jacobian=jacobian,
+        results=results,
+        steps=tape.needed(results),
+    )
+
+
+def _creep(parts, printer, python):
+    """The printed parts of one law on its own (_creep_parts)."""
+    law, variables, steps = parts["law"], parts["variables"], parts["steps"]
     at = (lambda a, k: f"{a}[{k}]") if python else (lambda a, k: f"{a}[{k}]")
     sources = {str(v): at("creepage", k) for k, v in enumerate(variables[:3])}
     sources[str(variables[3])] = "load"
@@ -156,10 +196,10 @@ def _creep(law, printer, python):
     return dict(
         name=identifier(law.name),
         law=law,
-        reads=_reads(steps, results, sources, law),
+        reads=_reads(steps, parts["results"], sources, law),
         steps=_statements(steps, printer, python, 8 if python else 4),
-        forces=[printer.doprint(f) for f in forces],
-        jacobian=[(i, j, printer.doprint(e)) for i, j, e in jacobian],
+        forces=[printer.doprint(f) for f in parts["forces"]],
+        jacobian=[(i, j, printer.doprint(e)) for i, j, e in parts["jacobian"]],
     )
 
 
@@ -194,16 +234,19 @@ def render(digest: str, inputs, laws=None) -> dict:
     )
     env = template_environment()
     env.filters["pystring"] = python_string
+    contacts = [_contact_parts(law) for law in laws]
+    contacts += [_contact_parts(law, two_point=True) for law in laws]
+    creeps = [_creep_parts(law) for law in laws]
     out = {}
     for suffix, printer, python in (
-        (".py", _WheelRailNumPy(SETTINGS), True),
-        (".c", CPrinter(SETTINGS), False),
+        (".py", Memoised(_WheelRailNumPy(SETTINGS)), True),
+        (".c", Memoised(CPrinter(SETTINGS)), False),
     ):
-        contacts = [_contact(law, printer, python) for law in laws]
-        contacts += [_contact(law, printer, python, two_point=True) for law in laws]
-        creeps = [_creep(law, printer, python) for law in laws]
         template = env.get_template(f"wheel_rail{suffix}.j2")
         out[suffix] = template.render(
-            **common, contacts=contacts, creeps=creeps, at_load=_patch_at_load(printer, python)
+            **common,
+            contacts=[_contact(parts, printer, python) for parts in contacts],
+            creeps=[_creep(parts, printer, python) for parts in creeps],
+            at_load=_patch_at_load(printer, python),
         )
     return out
