@@ -363,14 +363,11 @@ class CoilSpring:
         for d in left_out:
             axis[AXES[d]] = 0  # across the spring: zero at rest (checked)
         rest = sp.Matrix(self.top) - sp.Matrix(self.bottom)
-        # |axis| - L0 written as L0 (sqrt(1 + e) - 1), e = |axis|^2 / L0^2 - 1, so that the
-        # rest length stays L0 (a length is positive: sqrt(L0^2) is L0, not |L0|)
         length = sp.sqrt(sp.expand((rest.T * rest)[0])).replace(sp.Abs, lambda a: a)
-        # |axis|^2 to second order only with JET kinematics (from its components' jets): the
-        # stretch vanishes at rest, so its higher orders never reach the second-order
-        # deflection, and expanding them to fourth order was most of the derivation's time
-        stretch = sp.expand(kin.second_order((axis.T * axis)[0])) / length**2 - 1
-        return kin.second_order(length * (sp.sqrt(1 + stretch) - 1))
+        # |axis| - L0 from the jet of |axis|^2 with JET kinematics: the stretch vanishes at
+        # rest, so its higher orders never reach the second-order deflection, and expanding
+        # them to fourth order was most of the derivation's time
+        return kin.root_change((axis.T * axis)[0], length)
 
     def load_convention(self):
         """How its static load acts (metadata and the report's preload section)."""

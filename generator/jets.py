@@ -54,27 +54,26 @@ def jet(expr, variables) -> Jet:
     """The second-order jet at 0 of `expr`, a smooth function of `variables` (a list)."""
     position = {v: k for k, v in enumerate(variables)}
     memo = {}
+    depends = _depends(position)
 
     def walk(e):
         if e in memo:
             return memo[e]
         if e in position:
             out = Jet(ZERO, {position[e]: sp.Integer(1)})
-        elif not (e.free_symbols & position.keys()):
+        elif not depends(e):
             out = Jet(e)
         elif e.is_Add:
             out = Jet()
             for arg in e.args:
                 out = out + walk(arg)
         elif e.is_Mul:
-            out = _monomial(e, position) or _product(e.args, walk)
+            out = _monomial(e, position, depends) or _product(e.args, walk)
         elif e.is_Pow and e.exp.is_Integer and e.exp >= 0:
             base, out = walk(e.base), Jet(sp.Integer(1))
             for _ in range(int(e.exp)):
                 out = out * base
-        elif (e.is_Pow and not (e.exp.free_symbols & position.keys())) or (
-            isinstance(e, sp.Function) and len(e.args) == 1
-        ):
+        elif (e.is_Pow and not depends(e.exp)) or (isinstance(e, sp.Function) and len(e.args) == 1):
             out = _compose(e, e.base if e.is_Pow else e.args[0], walk)
         else:
             raise ValueError(f"not a smooth function of the coordinates: {e}")
@@ -84,6 +83,24 @@ def jet(expr, variables) -> Jet:
     return walk(sp.sympify(expr))
 
 
+def _depends(position):
+    """Whether an expression has a variable of `position` among its free symbols, answered
+    once per subexpression (SymPy recomputes free_symbols of a whole tree on every call)."""
+    found = {}
+
+    def depends(e):
+        answer = found.get(e)
+        if answer is None:
+            if e.is_Atom or not (e.is_Add or e.is_Mul or e.is_Pow or isinstance(e, sp.Function)):
+                answer = bool(e.free_symbols & position.keys())
+            else:
+                answer = any(depends(arg) for arg in e.args)
+            found[e] = answer
+        return answer
+
+    return depends
+
+
 def _product(factors, walk):
     out = Jet(sp.Integer(1))
     for factor in factors:
@@ -91,7 +108,7 @@ def _product(factors, walk):
     return out
 
 
-def _monomial(e, position):
+def _monomial(e, position, depends):
     """The jet of a product of a coefficient and powers of the variables (a term of the
     polynomials the kinematics build), read off its degree instead of multiplied out; None
     for any other product."""
@@ -100,7 +117,7 @@ def _monomial(e, position):
         base, exp = arg.as_base_exp() if arg.is_Pow else (arg, sp.Integer(1))
         if base in position and exp.is_Integer and exp > 0:
             found += [position[base]] * int(exp)
-        elif arg.free_symbols & position.keys():
+        elif depends(arg):
             return None
         else:
             coefficient.append(arg)
@@ -128,15 +145,21 @@ def hessian(expr, variables):
 
 
 def _compose(e, inner, walk):
-    """Jet of f(u) from the jet of u (chain rule): f(u0), f'(u0) g, f'(u0) H + f''(u0) g g'."""
+    """Jet of f(u) from the jet of u (chain rule)."""
     t = sp.Dummy("t")
     f = e.xreplace({inner: t})
     u = walk(inner)
     at = {t: u.value}
     d1, d2 = (sp.diff(f, t, k).xreplace(at) for k in (1, 2))
+    return chain(u, f.xreplace(at), d1, d2)
+
+
+def chain(u, value, d1, d2):
+    """Jet of f(u) from the jet of u and f(u0), f'(u0), f''(u0): f(u0), f'(u0) g,
+    f'(u0) H + f''(u0) g g'."""
     outer = Jet(ZERO, dict(u.grad))
     square = outer * outer  # g g' in the jet's Hessian storage
     hess = {ij: d1 * h for ij, h in u.hess.items()}
     for ij, h in square.hess.items():
         hess[ij] = hess.get(ij, ZERO) + d2 * h / 2
-    return Jet(f.xreplace(at), {i: d1 * g for i, g in u.grad.items()}, hess)
+    return Jet(value, {i: d1 * g for i, g in u.grad.items()}, hess)

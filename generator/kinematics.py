@@ -328,13 +328,25 @@ class BodyKinematics:
         from .jets import jet
 
         variables = self.small(expr)
-        found = jet(expr, variables)
-        terms = [found.value] + [g * variables[i] for i, g in found.grad.items()]
-        terms += [
-            (h / 2 if i == j else h) * variables[i] * variables[j]
-            for (i, j), h in found.hess.items()
-        ]
-        return sp.expand(sp.Add(*terms))  # one sum (adding term by term re-sorts every time)
+        return _polynomial(jet(expr, variables), variables)
+
+    def root_change(self, squared, root):
+        """sqrt(squared) - root, `squared` being root^2 at rest (a spring's length change
+        from its squared length): written root (sqrt(1 + e) - 1), e = squared / root^2 - 1,
+        so that the rest value stays root (a length is positive: sqrt(root^2) is root, not
+        |root|). With JET kinematics, its second-order Taylor polynomial: the chain rule on
+        the jet of `squared` (sqrt's derivatives at root^2), without building the square
+        root of a polynomial and the jet of that (most of a coil spring's time)."""
+        if self.trig is EXACT:
+            return root * (sp.sqrt(1 + (sp.expand(squared) / root**2 - 1)) - 1)
+        from .jets import ZERO, chain, jet
+
+        variables = self.small(squared)
+        found = jet(squared, variables)
+        if sp.expand(found.value - root**2) != 0:  # not root^2 at rest: the general way
+            stretch = sp.expand(_polynomial(found, variables)) / root**2 - 1
+            return self.second_order(root * (sp.sqrt(1 + stretch) - 1))
+        return _polynomial(chain(found, ZERO, 1 / (2 * root), -1 / (4 * root**3)), variables)
 
     def time_derivative(self, expr, body):
         """d/dt of an expression of `body`'s coordinates (chain rule over its DoFs)."""
@@ -382,6 +394,15 @@ class BodyKinematics:
             + iyy * w_body[1] ** 2
             + izz * w_body[2] ** 2
         ) / 2
+
+
+def _polynomial(found, variables):
+    """The second-order Taylor polynomial of a jet (generator.jets) of `variables`."""
+    terms = [found.value] + [g * variables[i] for i, g in found.grad.items()]
+    terms += [
+        (h / 2 if i == j else h) * variables[i] * variables[j] for (i, j), h in found.hess.items()
+    ]
+    return sp.expand(sp.Add(*terms))  # one sum (adding term by term re-sorts every time)
 
 
 def _rx(trig, a):
