@@ -90,7 +90,11 @@ class WheelRailContact:
 
     def height(self, kin):
         """Rail-head height h under the wheel: second order, or first order without
-        gravitational stiffness."""
+        gravitational stiffness (built once per kinematics: the statics, the energies and
+        the track springs ask for it)."""
+        return kin.cached(("height", self.name), lambda: self._height(kin))
+
+    def _height(self, kin):
         solution, to_body = self._solution(kin)
         height = solution.height
         if not self.gravitational_stiffness:

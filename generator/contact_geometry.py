@@ -102,14 +102,19 @@ def _cone_on_knife_edge(side: int) -> ContactSolution:
     angle = eps * a1 + eps**2 * a2
     lateral = side * HALF_DISTANCE + eps * e1 + eps**2 * e2
     r = tread_radius(side, lateral)
-    tread = sp.Matrix([r * sp.sin(angle), lateral, -r * sp.cos(angle)])
+    # every angle is O(epsilon): sin and cos by their Taylor polynomials to second order
+    # make the geometry a polynomial in epsilon, exact to the order kept, whose series is
+    # its terms up to epsilon^2 (sp.series of the trigonometric form: four times slower)
+    sin, cos = (lambda a: a), (lambda a: 1 - a**2 / 2)
+    tread = sp.Matrix([r * sin(angle), lateral, -r * cos(angle)])
     y, z, phi, psi = (eps * v for v in LOCAL)
-    rz = sp.Matrix([[sp.cos(psi), -sp.sin(psi), 0], [sp.sin(psi), sp.cos(psi), 0], [0, 0, 1]])
-    rx = sp.Matrix([[1, 0, 0], [0, sp.cos(phi), -sp.sin(phi)], [0, sp.sin(phi), sp.cos(phi)]])
+    rz = sp.Matrix([[cos(psi), -sin(psi), 0], [sin(psi), cos(psi), 0], [0, 0, 1]])
+    rx = sp.Matrix([[1, 0, 0], [0, cos(phi), -sin(phi)], [0, sin(phi), cos(phi)]])
     point = sp.Matrix([0, y, RADIUS + z]) + rz * rx * tread
 
     def series(expr):
-        return sp.expand(sp.series(expr, eps, 0, 3).removeO())
+        expanded = sp.expand(expr)
+        return sp.expand(sp.Add(*(expanded.coeff(eps, k) * eps**k for k in range(3))))
 
     on_rail = series(point[1] - side * HALF_DISTANCE)
     height = series(point[2])

@@ -9,6 +9,7 @@ trigonometric functions, for the nonlinear equations the tests linearise numeric
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cache
 
 import sympy as sp
 
@@ -71,6 +72,13 @@ def truncate(expr, variables, order=2):
     """Drop the terms of a polynomial in `variables` above total degree `order`."""
     if not variables:
         return expr
+    return _truncate(expr, tuple(variables), order)
+
+
+@cache
+def _truncate(expr, variables, order):
+    """truncate, remembered: the kinematics truncate the same components again and again
+    (a body's centre for every point of it)."""
     poly = sp.Poly(sp.expand(expr), *variables)
     return sum(
         (
@@ -210,7 +218,10 @@ class BodyKinematics:
         """Position of the c.g. in the common frame."""
         if body is GROUND:
             return sp.zeros(3, 1)
-        return self.to_common(self.station(body), self.local_centre(body))
+        return self._cached(
+            ("centre", body.name),
+            lambda: self.to_common(self.station(body), self.local_centre(body)),
+        )
 
     def point(self, body, at, *, frame_of=None) -> sp.Matrix:
         """Common-frame position of the material point of `body` whose nominal position is
