@@ -28,6 +28,7 @@ from .blocks import (
     TrackSupport,
     spring_damper_energies,
 )
+from .jets import jet
 
 
 @dataclass
@@ -196,9 +197,11 @@ class WheelRailContact:
         creepages, partials = [], []
         for expr in (velocity[0], velocity[1], spin_rate):
             variables = [c.q for c in local] + rates + kin.frame_symbols(expr)
-            zero = {v: 0 for v in variables}
-            grad = [sp.expand(sp.diff(expr, v).subs(zero)) for v in variables]
-            rest = sp.simplify(expr.subs(zero))
+            # the value and gradient at rest from the expression's jet (differentiating
+            # the whole expression by each variable and setting them to zero: 5x slower)
+            found = jet(expr, variables)
+            grad = [sp.expand(found.grad.get(i, 0)) for i in range(len(variables))]
+            rest = sp.simplify(found.value)
             if rest != 0:
                 raise AssertionError(f"contact {self.name}: slip at equilibrium {rest}")
             linear = sum(g * v for g, v in zip(grad, variables, strict=True))

@@ -15,6 +15,12 @@ from __future__ import annotations
 import sympy as sp
 
 
+def symbol_name(symbol) -> str:
+    """str(symbol), read off a plain Symbol's name: str() runs SymPy's printer, and the
+    tapes sort and look up thousands of symbols by name."""
+    return symbol.name if type(symbol) is sp.Symbol else str(symbol)
+
+
 class Tape:
     """Assignments (symbol, expression) in order, with each one's nonzero derivatives by
     the inputs, themselves assignments."""
@@ -33,7 +39,7 @@ class Tape:
         symbol = sp.Symbol(name, real=True)
         self.steps.append((symbol, expr))
         total = {}
-        for a in sorted(expr.free_symbols, key=str):
+        for a in sorted(expr.free_symbols, key=symbol_name):
             ga = self.gradient.get(a)
             if not ga:
                 continue

@@ -17,6 +17,7 @@ import sympy as sp
 from . import wheel_rail as wr
 from .emit import GENERATOR_COMMAND, CPrinter, Memoised, template_environment, wrap
 from .nonlinear_emit import ArrayPrinter
+from .tape import symbol_name
 
 NAME = "wheel_rail"
 SUFFIXES = (".py", ".c")
@@ -70,9 +71,9 @@ def _reads(steps, results, sources, law):
     the law's parameters."""
     used = set()
     for _, e in steps:
-        used |= {str(x) for x in e.free_symbols}
+        used |= {symbol_name(x) for x in e.free_symbols}
     for e in results:
-        used |= {str(x) for x in sp.sympify(e).free_symbols}
+        used |= {symbol_name(x) for x in sp.sympify(e).free_symbols}
     reads = [(n, src) for n, src in sources.items() if n in used]
     reads += [(f"law_{p.name}", f"parameters[{k}]") for k, p in enumerate(law.parameters)
               if f"law_{p.name}" in used]  # fmt: skip
