@@ -9,7 +9,7 @@ Im >= 0. Whether it is stable, unstable or undamped is the spectrum's verdict.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from itertools import repeat
 
 import numpy as np
@@ -234,49 +234,51 @@ def name_modes(meta, found: Spectrum):
     by railsym.naming and unique among the modes at this speed (a conjugate pair shares
     its name)."""
     energy = found.shares
-    names = tuple(c.name for c in meta.coordinates)
-    dominant = [names[i] for i in np.argmax(energy, axis=0).tolist()]
-    car_share = energy[found.groups.car_body].sum(axis=0).tolist()
-    frequency = np.abs(found.values.imag) / (2 * np.pi)
-    kinds = [Kind.PRIMARY if p else Kind.SECONDARY for p in found.kind_mask(Kind.PRIMARY).tolist()]
     namer = Namer.of(meta)
+    dominant = namer.coordinate_names.take(np.argmax(energy, axis=0)).tolist()
+    car = energy[found.groups.car_body].sum(axis=0)
+    primary = car > energy[found.groups.running_gear].sum(axis=0)  # as Spectrum.kind_mask
+    frequency = np.abs(found.values.imag) / (2 * np.pi)
     per_body, per_group = namer.shares(energy)
     labels = _labels(namer, found, frequency, per_body)
-    groups = [str(g) for g in namer.groups]
-    values, hz = found.values.tolist(), frequency.tolist()
-    columns = {  # Mode's fields in its order, one entry per eigenvalue
-        "eigenvalue": values,
-        "frequency_hz": hz,
-        "damping_ratio": found.damping_ratios.tolist(),
-        "name": labels,
-        "coordinate": dominant,
-        "car_body_share": car_share,
-        "stability": found.verdicts,
-        "oscillatory": found.oscillatory.tolist(),
-        "kind": kinds,
-        "energy": energy.T,
-        "coordinate_names": repeat(names),
-        "group_shares": [
-            dict(zip(groups, row, strict=False)) for row in np.round(per_group, 4).T.tolist()
-        ],
-        "shape": _normalised(found.vectors).T,
-    }
-    made = [_mode(fields) for fields in zip(*columns.values(), strict=False)]
+    hz = frequency.tolist()
+    columns = (  # Mode's fields in its order, one entry per eigenvalue
+        found.values.tolist(),
+        hz,
+        found.damping_ratios.tolist(),
+        labels,
+        dominant,
+        car.tolist(),
+        found.verdicts,
+        found.oscillatory.tolist(),
+        _KINDS.take(primary.view(np.int8)).tolist(),
+        list(energy.T),
+        repeat(namer.coordinate_tuple),
+        [dict(zip(namer.group_words, row)) for row in np.round(per_group, 4).T.tolist()],
+        list(_normalised(found.vectors).T),
+    )
+    made = _modes(zip(*columns))
     # by frequency (Python's round: a pair's frequencies tie), then real part, Im > 0 first
     order = np.lexsort((-found.values.imag, found.values.real, [round(f, 9) for f in hz]))
     return tuple(made[k] for k in order.tolist())
 
 
-_MODE_FIELDS = tuple(f.name for f in fields(Mode))
+_KINDS = np.array([Kind.SECONDARY, Kind.PRIMARY], dtype=object)
 
 
-def _mode(values):
-    """A Mode from the values of all its fields in order, set as the frozen dataclass's
+def _modes(rows):
+    """Mode objects from rows of all their fields in order, set as the frozen dataclass's
     __init__ would set them but without its object.__setattr__ per field (the cost of
     naming 74 modes would otherwise rival the eigen-solve's)."""
-    mode = object.__new__(Mode)
-    mode.__dict__.update(zip(_MODE_FIELDS, values, strict=True))
-    return mode
+    made, new = [], object.__new__
+    for row in rows:
+        mode = new(Mode)
+        f = mode.__dict__
+        (f["eigenvalue"], f["frequency_hz"], f["damping_ratio"], f["name"], f["coordinate"],
+         f["car_body_share"], f["stability"], f["oscillatory"], f["kind"], f["energy"],
+         f["coordinate_names"], f["group_shares"], f["shape"]) = row  # fmt: skip
+        made.append(mode)
+    return made
 
 
 def _normalised(vectors):

@@ -70,6 +70,9 @@ class Namer:
             self.body_to_group[self.groups.index(self.group[b]), k] = 1.0
         self._motions_of(meta.coordinates)
         self._patterns_of()
+        self.coordinate_tuple = tuple(c.name for c in meta.coordinates)
+        self.coordinate_names = np.array(self.coordinate_tuple, dtype=object)
+        self.group_words = [str(g) for g in self.groups]
 
     def _motions_of(self, coordinates):
         """Each group's motions (dofs in order of appearance): `motion_sum` sums a mode's

@@ -124,6 +124,9 @@ class Stability(StrEnum):
     UNDAMPED = "undamped"  # neutrally stable: no damping at all in this mode
 
 
+_VERDICTS = np.array([Stability.STABLE, Stability.UNSTABLE, Stability.UNDAMPED], dtype=object)
+
+
 @dataclass(frozen=True)
 class Groups:
     """Masks of the coordinates by body group, from the model metadata."""
@@ -189,10 +192,7 @@ class Spectrum:
     @cached_property
     def verdicts(self):
         """The Stability of each eigenvalue, in order."""
-        return [
-            Stability.UNSTABLE if up else Stability.UNDAMPED if flat else Stability.STABLE
-            for up, flat in zip(self.unstable.tolist(), self.neutral.tolist(), strict=True)
-        ]
+        return _VERDICTS.take(self.unstable + 2 * self.neutral).tolist()  # never both
 
     def growth(self, mask=None) -> float:
         """Largest real part that is not rounding (neutral modes count as just stable):
@@ -247,6 +247,8 @@ def check_restrained(M, K, names, *, blocks=None):
     scale = 1.0 / np.sqrt(np.diag(M))
     normalised = K * scale[:, None] * scale[None, :]
     parts = [normalised] if blocks is None else [normalised[np.ix_(b, b)] for b in blocks]
+    if _clearly_restrained(parts):
+        return
     sigma = np.concatenate([np.linalg.svd(part, compute_uv=False) for part in parts])
     if sigma.min() > SINGULAR_STIFFNESS * sigma.max():
         return
@@ -265,6 +267,24 @@ def check_restrained(M, K, names, *, blocks=None):
         )
 
 
+def _clearly_restrained(parts):
+    """Whether the singular values' ratio is surely above SINGULAR_STIFFNESS, from bounds
+    cheaper than the SVD: sigma_min >= 1 / |K^-1|_F and sigma_max <= |K|_F. The bound
+    must clear the threshold by CLEAR_MARGIN, far beyond the rounding of either side (the
+    inverse's relative error is at most about eps / ratio), so that where it answers, the
+    singular values would have answered the same; elsewhere they decide."""
+    try:
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            lowest = min(1.0 / np.linalg.norm(np.linalg.inv(part)) for part in parts)
+    except np.linalg.LinAlgError:
+        return False
+    highest = max(np.linalg.norm(part) for part in parts)
+    return bool(lowest > CLEAR_MARGIN * SINGULAR_STIFFNESS * highest)
+
+
+#: How far the cheap bound of the stiffness's singular-value ratio must clear the
+#: threshold for the SVD to be skipped (_clearly_restrained).
+CLEAR_MARGIN = 100.0
 MAX_MASS_CONDITION = 1e12
 
 

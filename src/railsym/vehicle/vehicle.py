@@ -78,6 +78,7 @@ class Vehicle:
         self.blocks = self._split(model.meta.blocks or ())
         self._cache = OrderedDict()  # (block, speed) -> (values, full vectors or None, bounds)
         self.solves = Counter()  # (block, speed) -> eigen-solves done (tests count them)
+        self._restrained = False  # stiffness checked and independent of speed
 
     @classmethod
     def load(cls, name, params=None, *, overrides=None, scale=None, backend="auto"):
@@ -243,10 +244,14 @@ class Vehicle:
         return out
 
     def check_restrained(self, speed):
-        """Refuse a stiffness matrix that leaves a coordinate unrestrained at `speed`."""
+        """Refuse a stiffness matrix that leaves a coordinate unrestrained at `speed`; one
+        that does not depend on speed is checked once."""
+        if self._restrained:
+            return
         K = sum(speed**p * k for p, k in self.stiffness.items())
         coordinates = [block.states[: len(block.states) // 2] for block in self.blocks]
         check_restrained(self.mass, K, list(self.coordinates), blocks=coordinates)
+        self._restrained = set(self.stiffness) <= {0}
 
     # -- spectra -------------------------------------------------------------------------
     def block_spectrum(self, k, speed, *, vectors=False):
