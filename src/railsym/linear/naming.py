@@ -205,9 +205,10 @@ class Namer:
         """The phase pattern of modes `cols` (of q) in `group` by their largest `motion`
         (slot in the group's motions): ', in phase' or ': bogies ..., axles ...'."""
         padded = np.vstack([q[:, cols], np.zeros((1, len(cols)))])  # the missing coordinate
-        g, d, picks = group[cols], motion[cols], np.arange(len(cols))
-        front, rear, leading, trailing = (padded[r[g, d].T, picks] for r in self.pattern_rows)
-        bogies, axles = _phases(front, rear), _phases(leading, trailing)
+        g, d = group[cols], motion[cols]
+        # (front, rear, leading, trailing) x bodies x modes, all four sides in one gather
+        sides = padded[self.pattern_rows[:, g, d].transpose(0, 2, 1), np.arange(len(cols))]
+        bogies, axles = _phases(sides[0::2], sides[1::2])
         return [
             f", {b}" if kind == 1 else f": bogies {b}, axles {a}"
             for kind, b, a in zip(self.pattern_kind[g, d].tolist(), bogies, axles, strict=True)
@@ -220,16 +221,21 @@ def _namer(bodies, coordinates):
 
 
 def _phases(a, b):
-    """'in phase' or 'anti-phase' of each column pair of amplitude arrays."""
-    together = (np.conj(b) * a).real.sum(axis=0) >= 0
-    return ["in phase" if t else "anti-phase" for t in together.tolist()]
+    """'in phase' or 'anti-phase' of each column pair of amplitude arrays (bodies x
+    modes), or of each stack of them (one list per stack)."""
+    together = (np.conj(b) * a).real.sum(axis=-2) >= 0
+    return _PHASE_WORDS.take(together.view(np.int8)).tolist()
+
+
+_PHASE_WORDS = np.array(["anti-phase", "in phase"], dtype=object)
 
 
 def unique(names, frequencies):
     """Distinct modes with the same name get a number, in order of frequency."""
     seen, out = {}, list(names)
-    for k in sorted(range(len(names)), key=lambda k: frequencies[k]):
-        seen[names[k]] = seen.get(names[k], 0) + 1
-        if seen[names[k]] > 1:
-            out[k] = f"{names[k]} ({seen[names[k]]})"
+    for k in np.argsort(frequencies, kind="stable").tolist():  # as sorted(): ties in order
+        name = names[k]
+        count = seen[name] = seen.get(name, 0) + 1
+        if count > 1:
+            out[k] = f"{name} ({count})"
     return out

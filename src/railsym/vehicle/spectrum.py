@@ -56,15 +56,15 @@ def solve(A, *, vectors=False, speed=None) -> Solved:
     condition numbers come from the right eigenvectors X of the balanced matrix (the left
     ones are the rows of X^-1: s_i = 1 / (|x_i| |(X^-1)_i|)); they are computed only where a
     sign is in doubt, or with `vectors`."""
-    where = "" if speed is None else f" at {speed * 3.6:.1f} km/h"
     if not np.all(np.isfinite(A)):
         raise AnalysisError(
-            f"the state matrix has non-finite entries{where}: check the parameters for "
+            f"the state matrix has non-finite entries{_at(speed)}: check the parameters for "
             "zeros in denominators (a radius, a mass)"
         )
     try:
         balanced, lo, hi, scaling, _ = scipy.linalg.lapack.dgebal(A, scale=1, permute=1)
-        unit = SAFETY * np.finfo(float).eps * float(np.linalg.norm(balanced, 1))
+        # the 1-norm as numpy.linalg.norm(balanced, 1) sums it (the largest column sum)
+        unit = SAFETY * EPS * float(np.abs(balanced).sum(axis=0).max())
         if not vectors:
             values = scipy.linalg.eigvals(balanced, check_finite=False)
             if not np.any(np.abs(values.real) <= SUSPECT * unit):
@@ -73,12 +73,19 @@ def solve(A, *, vectors=False, speed=None) -> Solved:
         values, right = values.astype(complex, copy=False), right.astype(complex, copy=False)
         conditioning = _conditioning(balanced, right)
     except (np.linalg.LinAlgError, ValueError) as exc:
-        raise AnalysisError(f"eigen-solver failed{where}: {exc}") from None
+        raise AnalysisError(f"eigen-solver failed{_at(speed)}: {exc}") from None
     if not vectors:
         return Solved(values, unit / conditioning)
     if lo == 0 and hi == len(A) - 1:  # B = T^-1 A T with T = diag(scaling): A's vectors
         return Solved(values, unit / conditioning, scaling[:, None] * right)
     return Solved(values, unit / conditioning, _unpermuted(A, right))
+
+
+EPS = float(np.finfo(float).eps)
+
+
+def _at(speed):
+    return "" if speed is None else f" at {speed * 3.6:.1f} km/h"
 
 
 def _unpermuted(A, right):
