@@ -225,7 +225,9 @@ class Vehicle:
         self.stiffness = {}
         for j, k in enumerate(others):
             term = self.model.terms[k]
-            block = self.powers.setdefault(term.power, np.zeros((2 * n, 2 * n)))
+            if term.power not in self.powers:
+                self.powers[term.power] = np.zeros((2 * n, 2 * n))
+            block = self.powers[term.power]
             if term.matrix == "K":
                 block[n:, :n] += solved[:, j * n : (j + 1) * n]
                 self.stiffness[term.power] = self.stiffness.get(term.power, 0.0) + terms[k]
