@@ -254,10 +254,13 @@ def name_modes(meta, found: Spectrum):
         _KINDS.take(primary.view(np.int8)).tolist(),
         list(energy.T),
         repeat(namer.coordinate_tuple),
-        [dict(zip(namer.group_words, row)) for row in np.round(per_group, 4).T.tolist()],
+        [
+            dict(zip(namer.group_words, row, strict=False))
+            for row in np.round(per_group, 4).T.tolist()
+        ],
         list(_normalised(found.vectors).T),
     )
-    made = _modes(zip(*columns))
+    made = _modes(zip(*columns, strict=False))
     # by frequency (Python's round: a pair's frequencies tie), then real part, Im > 0 first
     order = np.lexsort((-found.values.imag, found.values.real, [round(f, 9) for f in hz]))
     return tuple(made[k] for k in order.tolist())
