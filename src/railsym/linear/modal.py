@@ -255,14 +255,17 @@ def name_modes(meta, found: Spectrum):
         list(energy.T),
         repeat(namer.coordinate_tuple),
         [
-            dict(zip(namer.group_words, row, strict=False))
+            dict(zip(namer.group_words, row))  # noqa: B905 - a share per group; 74 zips
             for row in np.round(per_group, 4).T.tolist()
         ],
         list(_normalised(found.vectors).T),
     )
     made = _modes(zip(*columns, strict=False))
-    # by frequency (Python's round: a pair's frequencies tie), then real part, Im > 0 first
-    order = np.lexsort((-found.values.imag, found.values.real, [round(f, 9) for f in hz]))
+    # by frequency (Python's round: a pair's frequencies tie), then real part, Im > 0 first;
+    # each distinct frequency rounded once (a pair shares one)
+    distinct, where = np.unique(frequency, return_inverse=True)
+    rounded = np.array([round(f, 9) for f in distinct.tolist()])[where]
+    order = np.lexsort((-found.values.imag, found.values.real, rounded))
     return tuple(made[k] for k in order.tolist())
 
 
