@@ -119,3 +119,16 @@ def test_the_icf_coachs_sways_are_named_by_their_roll_centres(coach):
     assert lower.roll_centre_m == pytest.approx(0.72, abs=0.01)
     assert upper.described == "car body upper sway (roll centre 2.00 m below its c.g.)"
     assert upper.as_dict()["roll_centre_above_cg_m"] == upper.roll_centre_m
+
+
+def test_the_modes_are_set_as_the_dataclass_sets_them():
+    """name_modes fills its Mode objects without the dataclass's __init__: each holds every
+    field, in the dataclass's order, and equals the Mode built from the same values."""
+    from dataclasses import fields
+
+    from railsym.linear.modal import Mode
+
+    names = [f.name for f in fields(Mode)]
+    for mode in modes(Vehicle(load("icf37")), 80 * KMH).modes:
+        assert list(vars(mode)) == names
+        assert Mode(*(getattr(mode, n) for n in names)) == mode

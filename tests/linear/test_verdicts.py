@@ -260,3 +260,26 @@ def test_a_window_narrower_than_the_grid_is_sampled_by_the_parabola():
     values = spike(speeds)
     dense, sampled = _safeguard(spike, speeds, values)
     assert not _roots(spike, dense, sampled)  # the documented limit: a smaller step sees it
+
+
+@pytest.mark.parametrize("ratio", [1e-13, 5e-12, 1e-11, 2e-11, 1e-10, 1e-9, 2e-9, 1e-6])
+def test_the_restrained_check_answers_as_the_singular_values_do(ratio):
+    """The cheap bound (norms of K and K^-1) only ever skips the SVD where the SVD would
+    pass too; near the threshold the SVD decides, as it always did."""
+    from railsym.vehicle.spectrum import SINGULAR_STIFFNESS, _clearly_restrained, check_restrained
+
+    rng = np.random.default_rng(7)
+    rotation, _ = np.linalg.qr(rng.standard_normal((4, 4)))
+    K = rotation @ np.diag([3.0, 1.0, 0.5, ratio * 3.0]) @ rotation.T  # sigma_min/max = ratio
+    sigma = np.linalg.svd(K, compute_uv=False)
+    by_svd = sigma.min() > SINGULAR_STIFFNESS * sigma.max()
+    assert not _clearly_restrained([K]) or by_svd
+    if by_svd:
+        check_restrained(np.eye(4), K, list("abcd"))
+    else:
+        with pytest.raises(AnalysisError, match="not restrained"):
+            check_restrained(np.eye(4), K, list("abcd"))
+    if ratio <= 1e-9:  # the bound never exceeds the ratio, nor 100 x the threshold here
+        assert not _clearly_restrained([K])
+    if ratio >= 1e-6:  # and is within a few times of it: the SVD skipped
+        assert _clearly_restrained([K])
