@@ -107,7 +107,12 @@ class Namer:
     def of(cls, meta):
         """The namer of a model's bodies and coordinates, built once for them (a report
         names the modes at hundreds of speeds, a study at thousands of parameter sets)."""
-        return _namer(meta.bodies, meta.coordinates)
+        bodies, coordinates, namer = _LATEST
+        if bodies is meta.bodies and coordinates is meta.coordinates:  # no hashing of them
+            return namer
+        namer = _namer(meta.bodies, meta.coordinates)
+        _LATEST[:] = meta.bodies, meta.coordinates, namer
+        return namer
 
     def shares(self, energy):
         """(share per body, share per group, in the order of `groups`) of the kinetic
@@ -213,6 +218,10 @@ class Namer:
             f", {b}" if kind == 1 else f": bogies {b}, axles {a}"
             for kind, b, a in zip(self.pattern_kind[g, d].tolist(), bogies, axles, strict=True)
         ]
+
+
+#: The latest model's (bodies, coordinates, namer): Namer.of's answer without hashing
+_LATEST = [None, None, None]
 
 
 @lru_cache(maxsize=16)

@@ -281,12 +281,12 @@ def _clearly_restrained(parts):
     inverse's relative error is at most about eps / ratio), so that where it answers, the
     singular values would have answered the same; elsewhere they decide."""
     try:
-        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-            lowest = min(1.0 / np.linalg.norm(np.linalg.inv(part)) for part in parts)
+        with np.errstate(over="ignore", invalid="ignore"):
+            inverse = max(float(np.square(np.linalg.inv(part)).sum()) for part in parts)
+            squares = max(float(np.square(part).sum()) for part in parts)
+            return bool(inverse * squares * (CLEAR_MARGIN * SINGULAR_STIFFNESS) ** 2 < 1.0)
     except np.linalg.LinAlgError:
         return False
-    highest = max(np.linalg.norm(part) for part in parts)
-    return bool(lowest > CLEAR_MARGIN * SINGULAR_STIFFNESS * highest)
 
 
 #: How far the cheap bound of the stiffness's singular-value ratio must clear the
