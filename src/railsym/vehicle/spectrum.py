@@ -106,7 +106,8 @@ def _conditioning(balanced, right):
     (its inverse may overflow on the way: that is the test, not a warning for the user)."""
     try:
         with np.errstate(over="ignore", invalid="ignore"):
-            rows = np.linalg.norm(np.linalg.inv(right), axis=1)
+            inverse = np.linalg.inv(right)  # row norms as numpy.linalg.norm(axis=1) sums them
+            rows = np.sqrt(np.add.reduce((inverse.conj() * inverse).real, axis=1))
         if np.all(np.isfinite(rows)):
             return np.maximum(1.0 / np.maximum(rows, 1e-300), 1e-300)
     except np.linalg.LinAlgError:
