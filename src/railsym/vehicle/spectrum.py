@@ -56,15 +56,15 @@ def solve(A, *, vectors=False, speed=None) -> Solved:
     condition numbers come from the right eigenvectors X of the balanced matrix (the left
     ones are the rows of X^-1: s_i = 1 / (|x_i| |(X^-1)_i|)); they are computed only where a
     sign is in doubt, or with `vectors`."""
-    where = "" if speed is None else f" at {speed * 3.6:.1f} km/h"
     if not np.all(np.isfinite(A)):
         raise AnalysisError(
-            f"the state matrix has non-finite entries{where}: check the parameters for "
+            f"the state matrix has non-finite entries{_at(speed)}: check the parameters for "
             "zeros in denominators (a radius, a mass)"
         )
     try:
         balanced, lo, hi, scaling, _ = scipy.linalg.lapack.dgebal(A, scale=1, permute=1)
-        unit = SAFETY * np.finfo(float).eps * float(np.linalg.norm(balanced, 1))
+        # the 1-norm as numpy.linalg.norm(balanced, 1) sums it (the largest column sum)
+        unit = SAFETY * EPS * float(np.abs(balanced).sum(axis=0).max())
         if not vectors:
             values = scipy.linalg.eigvals(balanced, check_finite=False)
             if not np.any(np.abs(values.real) <= SUSPECT * unit):
@@ -73,12 +73,19 @@ def solve(A, *, vectors=False, speed=None) -> Solved:
         values, right = values.astype(complex, copy=False), right.astype(complex, copy=False)
         conditioning = _conditioning(balanced, right)
     except (np.linalg.LinAlgError, ValueError) as exc:
-        raise AnalysisError(f"eigen-solver failed{where}: {exc}") from None
+        raise AnalysisError(f"eigen-solver failed{_at(speed)}: {exc}") from None
     if not vectors:
         return Solved(values, unit / conditioning)
     if lo == 0 and hi == len(A) - 1:  # B = T^-1 A T with T = diag(scaling): A's vectors
         return Solved(values, unit / conditioning, scaling[:, None] * right)
     return Solved(values, unit / conditioning, _unpermuted(A, right))
+
+
+EPS = float(np.finfo(float).eps)
+
+
+def _at(speed):
+    return "" if speed is None else f" at {speed * 3.6:.1f} km/h"
 
 
 def _unpermuted(A, right):
@@ -99,7 +106,8 @@ def _conditioning(balanced, right):
     (its inverse may overflow on the way: that is the test, not a warning for the user)."""
     try:
         with np.errstate(over="ignore", invalid="ignore"):
-            rows = np.linalg.norm(np.linalg.inv(right), axis=1)
+            inverse = np.linalg.inv(right)  # row norms as numpy.linalg.norm(axis=1) sums them
+            rows = np.sqrt(np.add.reduce((inverse.conj() * inverse).real, axis=1))
         if np.all(np.isfinite(rows)):
             return np.maximum(1.0 / np.maximum(rows, 1e-300), 1e-300)
     except np.linalg.LinAlgError:
@@ -122,6 +130,9 @@ class Stability(StrEnum):
     STABLE = "stable"
     UNSTABLE = "unstable"
     UNDAMPED = "undamped"  # neutrally stable: no damping at all in this mode
+
+
+_VERDICTS = np.array([Stability.STABLE, Stability.UNSTABLE, Stability.UNDAMPED], dtype=object)
 
 
 @dataclass(frozen=True)
@@ -189,10 +200,7 @@ class Spectrum:
     @cached_property
     def verdicts(self):
         """The Stability of each eigenvalue, in order."""
-        return [
-            Stability.UNSTABLE if up else Stability.UNDAMPED if flat else Stability.STABLE
-            for up, flat in zip(self.unstable.tolist(), self.neutral.tolist(), strict=True)
-        ]
+        return _VERDICTS.take(self.unstable + 2 * self.neutral).tolist()  # never both
 
     def growth(self, mask=None) -> float:
         """Largest real part that is not rounding (neutral modes count as just stable):
@@ -247,6 +255,8 @@ def check_restrained(M, K, names, *, blocks=None):
     scale = 1.0 / np.sqrt(np.diag(M))
     normalised = K * scale[:, None] * scale[None, :]
     parts = [normalised] if blocks is None else [normalised[np.ix_(b, b)] for b in blocks]
+    if _clearly_restrained(parts):
+        return
     sigma = np.concatenate([np.linalg.svd(part, compute_uv=False) for part in parts])
     if sigma.min() > SINGULAR_STIFFNESS * sigma.max():
         return
@@ -265,6 +275,24 @@ def check_restrained(M, K, names, *, blocks=None):
         )
 
 
+def _clearly_restrained(parts):
+    """Whether the singular values' ratio is surely above SINGULAR_STIFFNESS, from bounds
+    cheaper than the SVD: sigma_min >= 1 / |K^-1|_F and sigma_max <= |K|_F. The bound
+    must clear the threshold by CLEAR_MARGIN, far beyond the rounding of either side (the
+    inverse's relative error is at most about eps / ratio), so that where it answers, the
+    singular values would have answered the same; elsewhere they decide."""
+    try:
+        with np.errstate(over="ignore", invalid="ignore"):
+            inverse = max(float(np.square(np.linalg.inv(part)).sum()) for part in parts)
+            squares = max(float(np.square(part).sum()) for part in parts)
+            return bool(inverse * squares * (CLEAR_MARGIN * SINGULAR_STIFFNESS) ** 2 < 1.0)
+    except np.linalg.LinAlgError:
+        return False
+
+
+#: How far the cheap bound of the stiffness's singular-value ratio must clear the
+#: threshold for the SVD to be skipped (_clearly_restrained).
+CLEAR_MARGIN = 100.0
 MAX_MASS_CONDITION = 1e12
 
 
