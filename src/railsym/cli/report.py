@@ -30,7 +30,6 @@ def register(command):
 
 
 def cmd_report(args):
-    from ..linear.stability import critical_speed
     from ..present import report
     from ..present.progress import bar
     from ..ride_quality.response import spectrum
@@ -61,22 +60,9 @@ def cmd_report(args):
         simulation=runs, hunting=hunting, curving=curving, cant_base_mm=cant_base,
         tradeoff=tradeoff,
     )  # fmt: skip
-    steps = 1 + (0 if args.no_sensitivity else len(vehicle.model.parameter_names))
-    with bar(steps, "report", quiet=args.quiet) as advance:
-        path = report.build(vehicle, out, options=options, progress=advance)
-    crit = critical_speed(vehicle, speed_range=args.speed_range)  # the report's, cached
-    speed = crit.critical_speed
-    lines = [f"{vehicle.title}, parameter set {vehicle.parameter_set}:",
-             f"  {crit.status} (linear model)"]  # fmt: skip
-    if crit.mode is not None:
-        lines.append(f"  mode losing stability first: {crit.mode.name} "
-                     f"({crit.mode.frequency_hz:.2f} Hz)")  # fmt: skip
-    data = {
-        "report": str(path),
-        "linear_critical_speed_km_h": None if speed is None else round(speed / KMH, 2),
-    }
-    show(args, data, "\n".join([*lines, f"report written: {path}"]))
-    # fmt: skip
+    with bar(report.steps(vehicle, options), "report", quiet=args.quiet) as advance:
+        written = report.build(vehicle, out, options=options, progress=advance)
+    show(args, written.as_dict(), written.text())
 
 
 def _needs_profiles(args, option):

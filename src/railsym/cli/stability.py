@@ -106,7 +106,6 @@ def cmd_locus(args):
     import numpy as np
 
     from ..linear.locus import root_locus
-    from ..linear.stability import critical_speed
     from ..present import plots, tables
     from ..present.progress import bar
 
@@ -116,9 +115,7 @@ def cmd_locus(args):
         return 0
     with bar(args.points, "root locus", quiet=args.quiet) as advance:
         locus = root_locus(vehicle, np.linspace(*args.speed_range, args.points), progress=advance)
-    crit = critical_speed(vehicle, speed_range=args.speed_range)
-    figures = {"locus.png": plots.locus_figure(locus, crit),
-               "damping.png": plots.damping_figure(locus, critical=crit)}  # fmt: skip
+    figures = plots.locus_figures(vehicle, locus)
     files = [out.write_text("locus.csv", tables.locus_csv(locus))]
     files += [out.save_figure(name, fig) for name, fig in figures.items()]
     data = {"files": [], "least_stable_mode": locus.label(locus.least_stable_mode())}

@@ -8,6 +8,7 @@ import textwrap
 
 import numpy as np
 
+from ..linear.stability import critical_speed
 from ..units import KMH
 from .figures import pyplot
 
@@ -20,6 +21,18 @@ def _title(kind, locus_or_model, parameter_set, speeds=None):
     if speeds is not None and len(speeds):
         rng = f", {speeds[0] / KMH:.0f}-{speeds[-1] / KMH:.0f} km/h"
     return f"{kind}: {locus_or_model}, parameter set {parameter_set}{rng}"
+
+
+def locus_figures(vehicle, locus, *, critical=None, threshold=None) -> dict:
+    """locus.png and damping.png of a root locus, the linear critical speed over the
+    locus's speeds marked on both (`critical`: that verdict where the caller has it; else
+    found here, from the spectra the locus left on the vehicle)."""
+    if critical is None:
+        critical = critical_speed(vehicle, speed_range=(locus.speeds[0], locus.speeds[-1]))
+    return {
+        "locus.png": locus_figure(locus, critical),
+        "damping.png": damping_figure(locus, threshold=threshold, critical=critical),
+    }
 
 
 #: The root locus zooms to the lightly damped modes: points with a damping ratio above this

@@ -95,8 +95,36 @@ class ReportOptions:
     tradeoff: object = None  # present.tradeoff.TradeoffOptions (None: no section)
 
 
-def build(vehicle, out, *, options=ReportOptions(), progress=None):
-    """Write report.md and figures into OutputFolder `out`; return the report's path.
+@dataclass(frozen=True)
+class Written:
+    """A report written: report.md's path and the linear verdict it states first (what
+    `railsym report` says of it)."""
+
+    path: object
+    title: str  # the vehicle's title and parameter set
+    critical: object  # the CriticalSpeed over the report's range
+
+    def text(self) -> str:
+        crit = self.critical
+        lines = [f"{self.title}:", f"  {crit.status} (linear model)"]
+        if crit.mode is not None:
+            lines.append(f"  mode losing stability first: {crit.mode.name} "
+                         f"({crit.mode.frequency_hz:.2f} Hz)")  # fmt: skip
+        return "\n".join([*lines, f"report written: {self.path}"])
+
+    def as_dict(self) -> dict:
+        speed = self.critical.critical_speed
+        kmh = None if speed is None else round(speed / KMH, 2)
+        return {"report": str(self.path), "linear_critical_speed_km_h": kmh}
+
+
+def steps(vehicle, options) -> int:
+    """The progress steps `build` reports: the linear part, then one a parameter ranked."""
+    return 1 + (len(vehicle.model.parameter_names) if options.with_sensitivity else 0)
+
+
+def build(vehicle, out, *, options=ReportOptions(), progress=None) -> Written:
+    """Write report.md and figures into OutputFolder `out`; return what was written.
     One vehicle answers every section, so the sections share its eigen-solves."""
     low, high = options.speed_range
     locus = root_locus(vehicle, np.linspace(low, high, options.points))
@@ -106,10 +134,7 @@ def build(vehicle, out, *, options=ReportOptions(), progress=None):
     modal = modes(vehicle, options.speed)
     if progress:
         progress(1)
-    figures = {
-        "locus.png": plots.locus_figure(locus, crit),
-        "damping.png": plots.damping_figure(locus, threshold=options.threshold, critical=crit),
-    }
+    figures = plots.locus_figures(vehicle, locus, critical=crit, threshold=options.threshold)
     sens = None
     if options.with_sensitivity and crit.critical_speed is not None:
         sens = sensitivity(vehicle, speed_range=options.speed_range, progress=progress)
@@ -144,7 +169,8 @@ def build(vehicle, out, *, options=ReportOptions(), progress=None):
         out.write_text(name, text)  # leaves no page without its report
     for name, fig in figures.items():
         out.save_figure(name, fig)
-    return out.write_text("report.md", "\n".join(lines) + "\n")
+    path = out.write_text("report.md", "\n".join(lines) + "\n")
+    return Written(path, f"{vehicle.title}, parameter set {vehicle.parameter_set}", crit)
 
 
 def _head(vehicle, *, nonlinear=False):
