@@ -585,8 +585,8 @@ def wheelset_on_profiles():
 def icf37_on_profiles():
     """icf37's earlier fit on S1002/60E1 (1676/1600 mm, 1:40), Shen-Hedrick-Elkins at mu
     0.4, its table smoothed over the bifurcation command's default width."""
-    from railsym.cli.bifurcation import CONTACT_SMOOTHING_MM
     from railsym.contact import contact_table, track_setup
+    from railsym.hunting.critical import BRANCH_SMOOTHING_MM
     from railsym.nonlinear import NonlinearVehicle
 
     setup = track_setup(
@@ -597,7 +597,7 @@ def icf37_on_profiles():
         table=contact_table("S1002", "60E1", setup),
         creep="shen-hedrick-elkins",
         friction=0.4,
-        contact_smoothing=CONTACT_SMOOTHING_MM * 1e-3,
+        contact_smoothing=BRANCH_SMOOTHING_MM * 1e-3,
     )
 
 

@@ -221,13 +221,13 @@ def smoothed_branch():
     """The restrained wheelset's whole branch on the commands' table (S1002/60E1 at
     1435 mm, the default set's 460 mm rolling radius) smoothed as they smooth it."""
     if "smoothed" not in _CACHE:
-        from railsym.cli.bifurcation import CONTACT_SMOOTHING_MM
+        from railsym.hunting.critical import BRANCH_SMOOTHING_MM
         from railsym.nonlinear.system import Profiles
 
         restrained = vehicle("wheelset_restrained")
         table = Profiles("S1002", "60E1", "standard").table(restrained)
         smoothed = NonlinearVehicle(
-            restrained, table=table, contact_smoothing=CONTACT_SMOOTHING_MM * 1e-3
+            restrained, table=table, contact_smoothing=BRANCH_SMOOTHING_MM * 1e-3
         )
         hopf = hopf_point(smoothed, linear_critical_speed(smoothed))
         settings = Settings(points=110, start_amplitude=2e-5)

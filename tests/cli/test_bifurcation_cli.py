@@ -224,7 +224,7 @@ def test_the_nonlinear_sweep_gives_a_row_per_value_and_no_value_for_a_partial_br
     states none. Each row's linear critical speed is the linear model's at its value."""
     import json
 
-    from railsym.cli.simulate import RAIL, WHEEL
+    from railsym.nonlinear.system import RAIL, WHEEL
 
     out = tmp_path / "out"
     code, text, _ = run(capsys, *_SWEEP, "--parameter", "restraint_yaw_stiffness", "--values",

@@ -8,7 +8,7 @@ import conftest
 import pytest
 from conftest import interrupt_after, interruptible, needs_compiler, run
 
-from railsym.cli.report import MAX_KICK_RUNS
+from railsym.cli.options import MAX_RUNS as MAX_KICK_RUNS
 
 
 @needs_compiler
@@ -211,9 +211,8 @@ def test_a_report_simulates_what_its_section_says(tmp_path, capsys):
     the section names the kick, duration, contact and creep law it ran, and each row
     gives the EN 14363 verdict of that run (railsym.nonlinear.assessment.assess)."""
     import railsym
-    from railsym.cli import simulate as defaults
     from railsym.errors import InputError
-    from railsym.nonlinear import NonlinearVehicle, lateral_amplitudes, simulate
+    from railsym.nonlinear import NonlinearVehicle, inputs, lateral_amplitudes, simulate, system
     from railsym.nonlinear.assessment import assess
     from railsym.nonlinear.envelope import kick_outcome
     from railsym.units import KMH
@@ -223,19 +222,19 @@ def test_a_report_simulates_what_its_section_says(tmp_path, capsys):
     assert code == 0, err
     section = (out / "report.md").read_text().split("## Nonlinear simulation")[1]
     section = section.split("\n## ")[0]
-    for said in (f"displaced {defaults.KICK_M * 1e3:g} mm", f"{defaults.DURATION_S:g} s at",
-                 "cone (conicity", "knife-edge rail", f"μ = {defaults.FRICTION:g}",
+    for said in (f"displaced {inputs.KICK_M * 1e3:g} mm", f"{inputs.DURATION_S:g} s at",
+                 "cone (conicity", "knife-edge rail", f"μ = {system.FRICTION:g}",
                  "Shen–Hedrick–Elkins", "EN 14363 stability"):  # fmt: skip
         assert said in section, said
     vehicle = railsym.load("wheelset_free")
-    nonlinear = NonlinearVehicle(vehicle, creep=defaults.CREEP_LAW, friction=defaults.FRICTION)
+    nonlinear = NonlinearVehicle(vehicle, creep=system.CREEP_LAW, friction=system.FRICTION)
     for kmh in (20, 60):
         row = next(line for line in section.splitlines() if line.startswith(f"| {kmh} |"))
         cells = [c.strip() for c in row.strip("|").split("|")]
         growth = vehicle.spectrum(kmh * KMH).growth()
         assert cells[1] == f"{growth:.3g} ({'unstable' if growth > 0 else 'stable'})"
-        direct = simulate(nonlinear, speed=kmh * KMH, duration=defaults.DURATION_S,
-                          kick=defaults.KICK_M)  # fmt: skip
+        direct = simulate(nonlinear, speed=kmh * KMH, duration=inputs.DURATION_S,
+                          kick=inputs.KICK_M)  # fmt: skip
         assert cells[2:-2] == [f"{a:.3g}" for a in lateral_amplitudes(direct).values()]
         assert cells[-2].startswith("full run, the kick ") == (direct.event is None)
         if direct.event is None:

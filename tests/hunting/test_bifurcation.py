@@ -426,9 +426,9 @@ def test_smoothing_keeps_straight_channels_and_makes_the_jump_continuous():
 
 
 def test_the_default_smoothing_moves_the_hopf_point_less_than_a_thousandth():
-    from railsym.cli.bifurcation import CONTACT_SMOOTHING_MM
+    from railsym.hunting.critical import BRANCH_SMOOTHING_MM
 
-    raw, smooth = broad_gauge_coach(0.0), broad_gauge_coach(CONTACT_SMOOTHING_MM * 1e-3)
+    raw, smooth = broad_gauge_coach(0.0), broad_gauge_coach(BRANCH_SMOOTHING_MM * 1e-3)
     linear = linear_critical_speed(raw)
     assert linear_critical_speed(smooth) == linear  # the linear model reads the table as is
     assert hopf_point(smooth, linear).speed == pytest.approx(

@@ -14,7 +14,7 @@ from conftest import (
     wheelset,
 )
 
-from railsym.cli.bifurcation import CONTACT_SMOOTHING_MM
+from railsym.hunting.critical import BRANCH_SMOOTHING_MM
 from railsym.hunting.hopf import hopf_point
 from railsym.hunting.lyapunov import _coefficient, first_lyapunov
 
@@ -68,7 +68,7 @@ def test_shen_hedrick_elkins_has_no_first_lyapunov_coefficient_but_a_kind():
     """icf37 on S1002/60E1 with Shen-Hedrick-Elkins: the saturation's u|u| term makes the
     differences grow as 1/h (order 2), no l1 is claimed, and the sign says supercritical:
     the branch's first orbit (0.05 mm) lies above the Hopf speed."""
-    nonlinear = broad_gauge_coach(CONTACT_SMOOTHING_MM * 1e-3)
+    nonlinear = broad_gauge_coach(BRANCH_SMOOTHING_MM * 1e-3)
     hopf = hopf_point(nonlinear, linear_critical_speed(nonlinear))
     lyapunov = first_lyapunov(nonlinear, hopf)
     assert lyapunov.order == 2 and lyapunov.kind == "supercritical"

@@ -225,9 +225,14 @@ def test_conflict_search_grows_subsets_and_skips_supersets(monkeypatch):
 
 
 def test_the_command_line_bounds_the_conflict_search_as_the_study_does():
-    from railsym.cli.options import MAX_CONFLICT_SIZE
+    import argparse
 
-    assert MAX_CONFLICT_SIZE == calibration.MAX_CONFLICT_SIZE
+    from railsym.cli.registry import OPTIONS
+
+    kind = OPTIONS["conflict_size"].settings["type"]
+    assert kind(str(calibration.MAX_CONFLICT_SIZE)) == calibration.MAX_CONFLICT_SIZE
+    with pytest.raises(argparse.ArgumentTypeError):
+        kind(str(calibration.MAX_CONFLICT_SIZE + 1))
 
 
 def test_two_targets_on_one_figure_conflict():

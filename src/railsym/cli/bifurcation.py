@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import json
 
-from ..hunting.critical import BRANCH_SMOOTHING_MM as CONTACT_SMOOTHING_MM
+from ..hunting.critical import BRANCH_SMOOTHING_MM
 from .common import output_folder, show
 from .nonlinear import answer, refuse_unstated, setup
 
@@ -16,7 +16,7 @@ def register(command):
                 "of the steady state (shooting, pseudo-arclength continuation, Floquet "
                 "stability): the bifurcation diagram, the kind of Hopf point and the nonlinear "
                 "critical speed", cmd_bifurcation, "analysis speed_range branch output",
-                speed_range=(5.0, 600.0), contact_smoothing=CONTACT_SMOOTHING_MM)  # fmt: skip
+                speed_range=(5.0, 600.0), contact_smoothing=BRANCH_SMOOTHING_MM)  # fmt: skip
 
 
 def cmd_bifurcation(args):

@@ -23,7 +23,6 @@ from ..errors import InputError, RailsymError
 from ..nonlinear.geometry import MAX_SMOOTHING_M
 from ..nonlinear.inputs import MAX_DURATION_S, MAX_KICK_M
 from ..nonlinear.simulate import MAX_SAMPLE_RATE_HZ
-from ..studies.calibration import MAX_CONFLICT_SIZE as MAX_CONFLICT_SIZE
 from ..units import KMH, check_speed_range, parse_speed
 
 #: Bounds that keep time and memory sane: a count beyond them is a typing mistake.

@@ -20,6 +20,7 @@ from ..hunting.fold import Search
 from ..nonlinear.inputs import DURATION_S, KICK_M
 from ..nonlinear.system import CREEP_LAW, FRICTION
 from ..ride_quality.response import DEFAULT_BAND_HZ, DEFAULT_FREQUENCIES
+from ..studies.calibration import MAX_CONFLICT_SIZE
 from ..studies.study import LINEAR_CHUNK, NONLINEAR_CHUNK
 from ..studies.study import MAX_ROWS as MAX_SAMPLES
 from ..studies.tradeoff import MAX_DESIGNS, OBJECTIVES
@@ -27,7 +28,6 @@ from ..units import KMH
 from .options import (
     MAX_BRANCH_POINTS,
     MAX_CHUNK,
-    MAX_CONFLICT_SIZE,
     MAX_FIT_SAMPLES,
     MAX_FREQUENCIES,
     MAX_LEVELS,

@@ -18,9 +18,6 @@ from .common import (
 from .nonlinear import profiles_of, refuse_one_wheel
 from .options import MAX_RUNS, refuse_unused
 
-#: At most this many speeds in the simulation section: each is a run and a figure.
-MAX_KICK_RUNS = MAX_RUNS
-
 
 def register(command):
     command("report", "write a Markdown report with figures into the output folder", cmd_report,
@@ -127,8 +124,8 @@ def _kick_runs(args, vehicle):
     if not args.simulate:
         return None
     refuse(
-        len(args.simulate) > MAX_KICK_RUNS,
-        f"--simulate takes at most {MAX_KICK_RUNS} speeds, got {len(args.simulate)}",
+        len(args.simulate) > MAX_RUNS,
+        f"--simulate takes at most {MAX_RUNS} speeds, got {len(args.simulate)}",
     )
     runs = KickRuns(speeds=tuple(args.simulate), kick=KICK_M, duration=DURATION_S,
                     creep=CREEP_LAW, friction=FRICTION)  # fmt: skip

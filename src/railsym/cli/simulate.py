@@ -12,15 +12,11 @@ import json
 import sys
 
 from ..curving.dynamic import TRANSITION_M
-from ..nonlinear.inputs import DURATION_S, KICK_M
-from ..nonlinear.system import CREEP_LAW, FRICTION, RAIL, WHEEL
 from ..units import KMH
 from .common import cant_base_of, dry_run, output_folder, refuse
 from .nonlinear import base_vehicle, check_two_point, nonlinear_contact
 from .options import MAX_RUNS, refuse_unused
 
-#: The defaults of a run, the library's (the report's simulation section takes them too).
-__all__ = ["CREEP_LAW", "DURATION_S", "FRICTION", "KICK_M", "RAIL", "WHEEL", "register"]
 #: A synthesised track is this much longer than the distance the leading axle runs, for
 #: the trailing axles (a coach is about 25 m long).
 TRACK_MARGIN_M = 100.0
