@@ -20,7 +20,7 @@ from ..hunting.fold import Search
 from ..nonlinear.inputs import DURATION_S, KICK_M
 from ..nonlinear.system import CREEP_LAW, FRICTION
 from ..ride_quality.response import DEFAULT_BAND_HZ, DEFAULT_FREQUENCIES
-from ..studies.calibration import MAX_CONFLICT_SIZE
+from ..studies.calibration import DEFAULT_CALIBRATION, MAX_CONFLICT_SIZE
 from ..studies.study import LINEAR_CHUNK, NONLINEAR_CHUNK
 from ..studies.study import MAX_ROWS as MAX_SAMPLES
 from ..studies.tradeoff import MAX_DESIGNS, OBJECTIVES
@@ -39,9 +39,6 @@ from .options import (
     add,
     count,
 )
-
-#: The calibration that writes a model's default set (icf37: physically sourced bounds).
-DEFAULT_CALIBRATION = "sharma2013_sourced"
 
 
 @dataclass(frozen=True)

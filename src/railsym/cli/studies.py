@@ -9,7 +9,7 @@ from ..studies.study import LINEAR_CHUNK, NONLINEAR_CHUNK
 from .common import dry_run, load_vehicle, output_folder, refuse, show, steady_curves
 from .nonlinear import base_vehicle, fold_search, nonlinear_contact, require_profiles
 from .options import given, refuse_unused
-from .registry import DEFAULT_CALIBRATION, FOLD_SEARCH_DEFAULTS, namespace_with
+from .registry import FOLD_SEARCH_DEFAULTS, namespace_with
 
 
 def register(command):
@@ -131,25 +131,6 @@ def _fold_rows(args):
     return vehicle, rows
 
 
-def _calibration(args, vehicle):
-    from ..studies import calibration
-
-    name = args.calibration or DEFAULT_CALIBRATION
-    path = calibration.find(name, vehicle.name)
-    if not path.exists():
-        refuse(args.calibration is None, f"no calibration is bundled for model "
-               f"'{vehicle.name}': give one with --calibration FILE (a TOML file of "
-               "[calibration], [[target]] and [[free]] tables; see "
-               "src/railsym/studies/calibrations/ for examples)")  # fmt: skip
-        refuse(True, f"calibration file not found: {name}")
-    cal = calibration.load(path)
-    refuse(
-        cal.model != vehicle.name,
-        f"calibration {cal.path} is for model '{cal.model}', not '{vehicle.name}'",
-    )
-    return cal
-
-
 def cmd_calibrate(args):
     from ..present import plots
     from ..present.progress import bar
@@ -160,7 +141,7 @@ def cmd_calibrate(args):
     if not args.conflicts:
         refuse_unused(args, "--conflict-size", "without --conflicts")
     vehicle = load_vehicle(args)
-    cal = _calibration(args, vehicle)
+    cal = calibration.for_model(args.calibration, vehicle.name)
     if not args.params and not args.overrides and not args.scale:
         vehicle = load_vehicle(namespace_with(args, params=cal.base))
     out = output_folder(args)

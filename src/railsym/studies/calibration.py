@@ -24,6 +24,7 @@ from ..errors import ParameterError
 from ..vehicle.vehicle import Vehicle
 from .calibrated_set import calibrated_set
 from .calibration_file import (
+    DEFAULT_CALIBRATION,
     MAX_EXTENDS,
     MET_TOLERANCE,
     Calibration,
@@ -33,6 +34,7 @@ from .calibration_file import (
     Tradeoff,
     bundled,
     find,
+    for_model,
     load,
 )
 from .identifiability import AT_BOUND_LOG, Identifiability
@@ -44,6 +46,7 @@ __all__ = [
     "Calibration",
     "CalibrationResult",
     "Check",
+    "DEFAULT_CALIBRATION",
     "Free",
     "HOLD_WEIGHT",
     "MAX_CONFLICT_SIZE",
@@ -64,6 +67,7 @@ __all__ = [
     "conflicts",
     "evaluate",
     "find",
+    "for_model",
     "identifiability_of",
     "load",
     "tradeoff",

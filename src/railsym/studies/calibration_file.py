@@ -173,6 +173,29 @@ def find(name, model_name):
     return Path(name)
 
 
+#: The calibration that writes a model's default set (icf37: physically sourced bounds).
+DEFAULT_CALIBRATION = "sharma2013_sourced"
+
+
+def for_model(name, model_name) -> Calibration:
+    """The calibration `name` (a file or bundled name; None: DEFAULT_CALIBRATION) of the
+    model, refused where there is none or it is another model's."""
+    path = find(name or DEFAULT_CALIBRATION, model_name)
+    if not path.exists():
+        if name is None:
+            raise ParameterError(f"no calibration is bundled for model '{model_name}': give "
+                                 "one with --calibration FILE (a TOML file of [calibration], "
+                                 "[[target]] and [[free]] tables; see "
+                                 "src/railsym/studies/calibrations/ for examples)")  # fmt: skip
+        raise ParameterError(f"calibration file not found: {name}")
+    cal = load(path)
+    if cal.model != model_name:
+        raise ParameterError(
+            f"calibration {cal.path} is for model '{cal.model}', not '{model_name}'"
+        )
+    return cal
+
+
 def load(path) -> Calibration:
     """A calibration file; one that `extends` another is that file with its own head
     values, and with its [[target]] tables replacing the parent's of the same label and
