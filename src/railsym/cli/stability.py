@@ -152,7 +152,7 @@ def _curving_sensitivity(args):
     """sensitivity --curve: every input checked (the curve, the contact, the parameter
     names), then the steady state and its exact elasticities (railsym.studies
     .curving_sensitivity)."""
-    from ..curving.derivatives import parameter_names
+    from ..curving.derivatives import matching_parameters
     from ..curving.steady import CurvingProblem
     from ..present import plots, tables
     from ..studies.curving_sensitivity import curving_sensitivity
@@ -165,7 +165,7 @@ def _curving_sensitivity(args):
     vehicle = base_vehicle(args)
     contact = nonlinear_contact(args)
     nonlinear = contact.on(vehicle)
-    names = _matching(args.parameters, parameter_names(nonlinear))
+    names = matching_parameters(nonlinear, args.parameters)
     try:  # each axle on its own body (the linear curving is not differentiated)
         CurvingProblem(nonlinear, curve, compiled=False)
     except ParameterError as exc:
@@ -190,34 +190,6 @@ def _curving_sensitivity(args):
     show(args, data, result.text(args.objective, contact_words=contact.words()), files)
 
 
-def _matching(patterns, names):
-    """The names among `names` (the model's parameters and the creep law's) matching any
-    of the --parameters patterns, or None (all)."""
-    import fnmatch
-
-    from ..vehicle.parameters import suggest
-
-    out = []
-    for pattern in patterns or ():
-        matched = [n for n in names if fnmatch.fnmatchcase(n, pattern)]
-        refuse(not matched, f"--parameters {pattern}: no parameter of the model or the creep "
-               f"law matches{suggest(pattern, names)}")  # fmt: skip
-        out += [n for n in matched if n not in out]
-    return out or None
-
-
-def _sweep_values(args, vehicle):
-    """The swept values in model units, each checked against the parameter's domain."""
-    from ..linear.sensitivity import percent_values
-    from ..vehicle.parameters import check_value
-
-    spec = vehicle.model.spec(args.parameter)
-    values = args.values
-    if args.percent is not None:
-        values = percent_values(vehicle[args.parameter], args.percent)
-    return [check_value(spec, v, "sweep") for v in values]
-
-
 def _check_sweep_options(args):
     if args.amplitudes is not None:
         refuse_unused(args, "--amplitude", "with --amplitudes")
@@ -232,7 +204,7 @@ def _check_sweep_options(args):
 
 
 def cmd_sweep(args):
-    from ..linear.sensitivity import sweep
+    from ..linear.sensitivity import sweep, swept_values
     from ..present.progress import bar
     from ..studies.amplitude import amplitude_sweep
 
@@ -243,7 +215,7 @@ def cmd_sweep(args):
     _check_sweep_options(args)
     vehicle = load_vehicle(args)
     if args.amplitudes is None:
-        values = _sweep_values(args, vehicle)
+        values = swept_values(vehicle, args.parameter, args.values, percent=args.percent)
         swept = [t for t in args.overrides + args.scale if t.partition("=")[0] == args.parameter]
         if swept:
             raise InputError(
@@ -370,6 +342,7 @@ def _nonlinear_case(args):
 def _nonlinear_values(args, vehicle):
     """The swept values: of a contact quantity read by its option's kind, of a model
     parameter checked in its domain; the swept quantity's own option refused."""
+    from ..linear.sensitivity import swept_values
     from ..studies.nonlinear import CONTACT_QUANTITIES
 
     name = args.parameter
@@ -377,7 +350,7 @@ def _nonlinear_values(args, vehicle):
         for text in args.overrides + args.scale:
             refuse(text.partition("=")[0].strip() == name,
                    f"--set/--scale {text!r}: {name} is the swept parameter")  # fmt: skip
-        return _sweep_values(args, vehicle)
+        return swept_values(vehicle, args.parameter, args.values, percent=args.percent)
     refuse_unused(args, "--" + name.replace("_", "-"), f"when {name} is swept (--values)")
     refuse(args.values is None, f"--percent works on a model parameter: give the values of {name}")
     try:

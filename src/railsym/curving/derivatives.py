@@ -30,18 +30,19 @@ dampers (laterally rigid track on a curve), switches, the contact values the pro
 
 from __future__ import annotations
 
+import fnmatch
 from dataclasses import dataclass
 
 import numpy as np
 import scipy.linalg
 
 from ..contact.quasilinear import PARAMETERS as TABLE_PARAMETERS
-from ..errors import AnalysisError
+from ..errors import AnalysisError, ParameterError
 from ..nonlinear.forces import semi_axes
 from ..nonlinear.geometry import CHANNELS
 from ..nonlinear.system import lateral_track
 from ..vehicle.generated import wheel_rail
-from ..vehicle.parameters import DISCRETE
+from ..vehicle.parameters import DISCRETE, suggest
 
 #: The model's contact constants (generated CONSTANT_NAMES) behind each of the contact
 #: code's differentiated quantities (wheel_rail QUANTITIES); the ellipse follows f11, f22.
@@ -161,6 +162,21 @@ def parameter_names(nonlinear):
     """The parameters a steady state is differentiated by: the model's, the law's."""
     law = [p["name"] for p in _declaration(nonlinear.law)["parameters"]]
     return (*nonlinear.linear.model.parameter_names, *law)
+
+
+def matching_parameters(nonlinear, patterns):
+    """The parameter_names matching any of the names or shell-style `patterns` (of
+    sensitivity --parameters), each once, in their order; None without patterns (all). A
+    pattern that matches none is refused, the closest name suggested."""
+    names = parameter_names(nonlinear)
+    out = []
+    for pattern in patterns or ():
+        matched = [n for n in names if fnmatch.fnmatchcase(n, pattern)]
+        if not matched:
+            raise ParameterError(f"--parameters {pattern}: no parameter of the model or the "
+                                 f"creep law matches{suggest(pattern, names)}")  # fmt: skip
+        out += [n for n in matched if n not in out]
+    return out or None
 
 
 def _declaration(law):

@@ -305,6 +305,16 @@ def percent_values(base, percent, count=9):
     return list(base * np.linspace(1 - percent / 100, 1 + percent / 100, count))
 
 
+def swept_values(vehicle, name, values=None, *, percent=None) -> list:
+    """The values of a sweep of parameter `name` in its model unit (`values` may carry
+    units, '5 MN/m'; or with `percent` percent_values about the vehicle's), each checked
+    in its domain before any is run."""
+    if percent is not None:
+        values = percent_values(vehicle[name], percent)
+    spec = vehicle.model.spec(name)
+    return [check_value(spec, v, "sweep") for v in values]
+
+
 def sweep(vehicle, name, values, *, speed_range=SPEED_RANGE, progress=None) -> Sweep:
     """The linear critical speed for each value of one parameter (a new vehicle per value).
 
