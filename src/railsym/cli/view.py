@@ -8,8 +8,6 @@ from ..units import KMH
 from .common import dry_run, load_vehicle, refuse, show
 from .options import MAX_VIEW_SPEEDS, given, refuse_unused
 
-DEFAULT_SPEED = 80 * KMH
-
 
 def register(command):
     command("view", "an animated mode-shape page: one self-contained HTML file (no network) "
@@ -22,15 +20,14 @@ def view_speeds(args):
     """(speeds [m/s], the one the page opens at): the listed ones and --speed."""
     import numpy as np
 
+    from ..present.viewer import page_speeds
+
     if not args.speed_range:
         refuse_unused(args, "--points", "without --speed-range")
     listed = list(args.speeds or [])
     if args.speed_range:
         listed = list(np.linspace(*args.speed_range, args.points))
-    opening = args.speed if given(args, "--speed") else None
-    if opening is None:
-        opening = min(listed) if listed else DEFAULT_SPEED
-    speeds = np.unique(np.append(listed, opening))
+    speeds, opening = page_speeds(listed, args.speed if given(args, "--speed") else None)
     if listed and not min(listed) <= opening <= max(listed):
         given_as = "--speed-range" if args.speed_range else "--speeds"
         print(
@@ -44,7 +41,6 @@ def view_speeds(args):
         f"--speeds: {len(speeds)} speeds, at most {MAX_VIEW_SPEEDS} (each adds to the page)",
     )
     return speeds, opening
-    # fmt: skip
 
 
 def cmd_view(args):

@@ -57,6 +57,19 @@ TIME_DECIMALS = 6
 SPEED_DECIMALS = 3
 
 
+#: The speed a mode-shape page opens at when none is given or listed [m/s].
+DEFAULT_SPEED = 80 * KMH
+
+
+def page_speeds(listed, initial=None):
+    """(the page's speeds [m/s], sorted, each once; the one it opens at): the `listed`
+    ones and `initial`, which defaults to the lowest listed (none: DEFAULT_SPEED)."""
+    listed = list(listed)
+    if initial is None:
+        initial = min(listed) if listed else DEFAULT_SPEED
+    return np.unique(np.append(listed, initial)), initial
+
+
 def page_data(vehicle, speeds, *, initial=None, grid=None) -> dict:
     """The page's data for the modes at `speeds` [m/s]; `initial` the speed shown first
     (default the first), `grid` the speeds a mode is tracked along between them (default
