@@ -88,9 +88,8 @@ def base_vehicle(args):
     """The vehicle of the options with its typed contact values: the nonlinear contact
     reads the profile tables at every shift, so nothing is linearised at an amplitude."""
     vehicle = load_vehicle(args, profiles=False)
-    for option in ("--amplitude", "--conicity-method"):
-        refuse_unused(args, option, f"on {args.command}: its contact follows the tables at "
-                      "every shift")  # fmt: skip
+    refuse_unused(args, ("--amplitude", "--conicity-method"), f"on {args.command}: its "
+                  "contact follows the tables at every shift")  # fmt: skip
     return vehicle
 
 
@@ -184,8 +183,8 @@ def method_settings(args):
     """railsym.nonlinear_critical_speed's settings of --method and its options, the
     options of the other methods refused; speeds in m/s."""
     used = set(METHOD_OPTIONS[args.method])
-    for option in sorted({o for opts in METHOD_OPTIONS.values() for o in opts} - used):
-        refuse_unused(args, option, f"with --method {args.method}")
+    others = sorted({o for opts in METHOD_OPTIONS.values() for o in opts} - used)
+    refuse_unused(args, others, f"with --method {args.method}")
     if args.method == "branch":
         return dict(method="branch", points=args.points, start_amplitude=args.start_amplitude)
     settings = dict(method=args.method, speeds=_method_speeds(args), kick=args.kick)

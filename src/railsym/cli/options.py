@@ -486,11 +486,12 @@ def given(args, option) -> bool:
     return option in getattr(args, "_given", set())
 
 
-def refuse_unused(args, option, reason):
-    """An option that has no effect with the other options given is an error, not
-    silently ignored."""
-    if given(args, option):
-        raise InputError(f"{option} has no effect {reason}")
+def refuse_unused(args, options, reason):
+    """An option (a flag, or each of several) that has no effect with the other options
+    given is an error, not silently ignored."""
+    for option in (options,) if isinstance(options, str) else options:
+        if given(args, option):
+            raise InputError(f"{option} has no effect {reason}")
 
 
 def add(parser, *flags, kind=None, **options):

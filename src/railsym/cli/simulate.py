@@ -74,12 +74,10 @@ def _layout(args, nonlinear, distance):
 
     curved = ("--cant", "--transition", "--direction")
     if not (args.layout or args.curve):
-        for option in (*curved, "--cant-base"):
-            refuse_unused(args, option, "without --curve or --layout")
+        refuse_unused(args, (*curved, "--cant-base"), "without --curve or --layout")
         return None
     if args.layout:
-        for option in curved:
-            refuse_unused(args, option, "with --layout (the file gives its curves)")
+        refuse_unused(args, curved, "with --layout (the file gives its curves)")
         csv = str(args.layout).lower().endswith(".csv")
         base = cant_base_of(args, cant_mm=args.cant) if csv else args.cant_base
         layout = read_layout(args.layout, cant_base_mm=base)

@@ -80,8 +80,7 @@ def cmd_critical_speed(args):
 
     if args.nonlinear:
         return _nonlinear_verdict(args)
-    for option in (*BRANCH_OPTIONS, *METHOD_OPTIONS):
-        refuse_unused(args, option, "without --nonlinear")
+    refuse_unused(args, (*BRANCH_OPTIONS, *METHOD_OPTIONS), "without --nonlinear")
     vehicle = load_vehicle(args)
     if dry_run(args):
         return 0
@@ -130,8 +129,7 @@ def cmd_sensitivity(args):
 
     if args.curve:
         return _curving_sensitivity(args)
-    for option in CURVING_OPTIONS:
-        refuse_unused(args, option, "without --curve")
+    refuse_unused(args, CURVING_OPTIONS, "without --curve")
     if args.method != "fd":
         refuse_unused(args, "--step", "without --method fd")
     vehicle = load_vehicle(args)
@@ -158,8 +156,9 @@ def _curving_sensitivity(args):
     from ..studies.curving_sensitivity import curving_sensitivity
     from ..studies.tradeoff import curve_short
 
-    for option in ("--speed-range", "--method", "--step"):
-        refuse_unused(args, option, "with --curve (the critical speed's)")
+    refuse_unused(
+        args, ("--speed-range", "--method", "--step"), "with --curve (the critical speed's)"
+    )
     refuse(len(args.curve) > 1, "--curve given twice: give it once")
     (curve,) = steady_curves(args)
     vehicle = base_vehicle(args)
@@ -192,8 +191,7 @@ def _curving_sensitivity(args):
 
 def _check_sweep_options(args):
     if args.amplitudes is not None:
-        refuse_unused(args, "--amplitude", "with --amplitudes")
-        refuse_unused(args, "--parameter", "with --amplitudes")
+        refuse_unused(args, ("--amplitude", "--parameter"), "with --amplitudes")
         refuse(args.map, "--map has no effect with --amplitudes")
         refuse(args.wheel is None or args.rail is None,
                "--amplitudes needs the profiles: give --wheel and --rail")  # fmt: skip
@@ -210,8 +208,7 @@ def cmd_sweep(args):
 
     if args.nonlinear:
         return cmd_nonlinear_sweep(args)
-    for option in (*BRANCH_OPTIONS, "--workers", "--scheduler"):
-        refuse_unused(args, option, "without --nonlinear")
+    refuse_unused(args, (*BRANCH_OPTIONS, "--workers", "--scheduler"), "without --nonlinear")
     _check_sweep_options(args)
     vehicle = load_vehicle(args)
     if args.amplitudes is None:

@@ -82,8 +82,7 @@ def _stability(args):
     every shift, as study --nonlinear and curving take it) and the curves' profiles and
     creep law smoothed as study --nonlinear smooths them; else the linear one's vehicle."""
     if not args.nonlinear:
-        for option in ("--kick", "--ramp-rate"):
-            refuse_unused(args, option, "without --nonlinear")
+        refuse_unused(args, ("--kick", "--ramp-rate"), "without --nonlinear")
         return load_vehicle(args), None
     vehicle = base_vehicle(args)
     require_profiles(nonlinear_contact(args), "tradeoff")
