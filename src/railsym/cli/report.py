@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from ..nonlinear.inputs import DURATION_S, KICK_M
-from ..nonlinear.system import CREEP_LAW, FRICTION
 from ..units import KMH
 from .common import (
     cant_base_of,
@@ -82,39 +80,15 @@ def _curving(args):
 
 def _tradeoff(args, vehicle):
     """The trade-off section's options, every input checked (None: no section)."""
-    from ..nonlinear.system import Contact
-    from ..present.curving import CurvingOptions
     from ..present.tradeoff import TradeoffOptions
-    from ..studies.tradeoff import check_curving, check_inputs
 
     if not args.tradeoff:
         refuse(args.curve, "--curve has no effect without --tradeoff")
         return None
     _needs_profiles(args, "--tradeoff")
-    curving = CurvingOptions()
-    contact = Contact(
-        profiles=profiles_of(args),
-        creep=curving.creep,
-        friction=curving.friction,
-        surface=None,
-        smoothing=curving.smoothing,
-    )
-    options = TradeoffOptions(
-        vary=vary_of(args.tradeoff, vehicle, "--tradeoff"),
-        curves=tuple(steady_curves(args)),
-        contact=contact,
-    )
-    check_inputs(
-        vehicle,
-        vary=options.vary,
-        points=options.points,
-        curves=options.curves,
-        objective=options.objective,
-        contact=contact,
-    )
-    check_curving(vehicle, options.curves, contact=contact)
-    return options
-    # fmt: skip
+    vary = vary_of(args.tradeoff, vehicle, "--tradeoff")
+    return TradeoffOptions.checked(vehicle, vary=vary, curves=steady_curves(args),
+                                   profiles=profiles_of(args))  # fmt: skip
 
 
 def _kick_runs(args, vehicle):
@@ -127,7 +101,6 @@ def _kick_runs(args, vehicle):
         len(args.simulate) > MAX_RUNS,
         f"--simulate takes at most {MAX_RUNS} speeds, got {len(args.simulate)}",
     )
-    runs = KickRuns(speeds=tuple(args.simulate), kick=KICK_M, duration=DURATION_S,
-                    creep=CREEP_LAW, friction=FRICTION)  # fmt: skip
+    runs = KickRuns(speeds=tuple(args.simulate))
     kick_vehicle(vehicle, runs)  # a model without wheel-rail contacts is refused here
     return runs

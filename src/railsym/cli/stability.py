@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 from ..curving.steady import CONTACT_SMOOTHING_MM as CURVING_SMOOTHING_MM
-from ..errors import AnalysisError, InputError, ParameterError, RailsymError
+from ..errors import InputError, RailsymError
 from ..hunting.excitation import EXCITATION_DURATION_S
 from .common import (
     dry_run,
@@ -151,9 +151,8 @@ def _curving_sensitivity(args):
     names), then the steady state and its exact elasticities (railsym.studies
     .curving_sensitivity)."""
     from ..curving.derivatives import matching_parameters
-    from ..curving.steady import CurvingProblem
     from ..present import plots, tables
-    from ..studies.curving_sensitivity import curving_sensitivity
+    from ..studies.curving_sensitivity import check, curving_sensitivity
     from ..studies.tradeoff import curve_short
 
     refuse_unused(
@@ -165,18 +164,12 @@ def _curving_sensitivity(args):
     contact = nonlinear_contact(args)
     nonlinear = contact.on(vehicle)
     names = matching_parameters(nonlinear, args.parameters)
-    try:  # each axle on its own body (the linear curving is not differentiated)
-        CurvingProblem(nonlinear, curve, compiled=False)
-    except ParameterError as exc:
-        raise InputError(str(exc).partition("; use the linear curving")[0]) from None
+    check(nonlinear, curve)
     out = output_folder(args)
     if dry_run(args):
         return 0
     result = curving_sensitivity(nonlinear, curve, parameters=names, objectives=[args.objective])
-    found = result.objectives[args.objective]
-    if found.why:  # no number where the objective has none or no derivative
-        what = "has no value" if found.value is None else "is not differentiable here"
-        raise AnalysisError(f"the {found.words} {what}: {found.why}")
+    found = result.objectives[args.objective].answered()
     figure = plots.tornado_figure(
         found.rows,
         vehicle.name,

@@ -17,6 +17,8 @@ from ..linear.locus import root_locus
 from ..linear.modal import modes
 from ..linear.sensitivity import sensitivity
 from ..linear.stability import SPEED_RANGE, critical_speed
+from ..nonlinear.inputs import DURATION_S, KICK_M
+from ..nonlinear.system import CREEP_LAW, FRICTION
 from ..ride_quality.response import ride
 from ..units import KMH
 from . import plots, tables, viewer
@@ -57,15 +59,15 @@ __all__ = [
 
 @dataclass(frozen=True, kw_only=True)
 class KickRuns:
-    """The nonlinear section's runs (the report command passes railsym simulate's
-    defaults): speeds [m/s], the leading wheelset's lateral kick [m], duration [s], the
-    creep law's name and friction mu."""
+    """The nonlinear section's runs (by default railsym simulate's): speeds [m/s], the
+    leading wheelset's lateral kick [m], duration [s], the creep law's name and friction
+    mu."""
 
     speeds: tuple
-    kick: float
-    duration: float
-    creep: str
-    friction: float
+    kick: float = KICK_M
+    duration: float = DURATION_S
+    creep: str = CREEP_LAW
+    friction: float = FRICTION
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -133,6 +133,24 @@ class TradeoffOptions:
     objective: str = "T_gamma"
     points: int = 9
 
+    @classmethod
+    def checked(cls, vehicle, *, vary, curves, profiles):
+        """The section's options on the report's curving contact (railsym curving's
+        defaults, present.curving.CurvingOptions) of `profiles`, every input checked
+        before the report starts."""
+        from ..nonlinear.system import Contact
+        from ..studies.tradeoff import check_curving, check_inputs
+        from .curving import CurvingOptions
+
+        curving = CurvingOptions()
+        contact = Contact(profiles=profiles, creep=curving.creep, friction=curving.friction,
+                          surface=None, smoothing=curving.smoothing)  # fmt: skip
+        options = cls(vary=vary, curves=tuple(curves), contact=contact)
+        check_inputs(vehicle, vary=vary, points=options.points, curves=options.curves,
+                     objective=options.objective, contact=contact)  # fmt: skip
+        check_curving(vehicle, options.curves, contact=contact)
+        return options
+
 
 def tradeoff_section(vehicle, options, figures, *, speed_range):
     """Markdown lines of the section (its figure into `figures`); [] without it. The

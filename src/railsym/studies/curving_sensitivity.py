@@ -77,6 +77,14 @@ class ObjectiveSensitivity:
     def words(self):
         return OBJECTIVES[self.objective][1]
 
+    def answered(self):
+        """Itself; an AnalysisError where the objective has no value or no derivative
+        (no number is given for it)."""
+        if self.why:
+            what = "has no value" if self.value is None else "is not differentiable here"
+            raise AnalysisError(f"the {self.words} {what}: {self.why}")
+        return self
+
     @property
     def unit(self):
         return OBJECTIVES[self.objective][2]
@@ -127,6 +135,15 @@ class CurvingSensitivity:
             "seconds": self.seconds,
             "objectives": [self.objectives[name].as_dict() for name in chosen],
         }
+
+
+def check(nonlinear, curve):
+    """Refuse, before any solve, a vehicle whose steady curving is not differentiated: one
+    whose axles are not each on its own body (the linear curving is not differentiated)."""
+    try:
+        CurvingProblem(nonlinear, curve, compiled=False)
+    except ParameterError as exc:
+        raise ParameterError(str(exc).partition("; use the linear curving")[0]) from None
 
 
 def curving_sensitivity(
