@@ -63,7 +63,7 @@ def cmd_contact(args):
 def cmd_conicity(args):
     from ..contact import equivalent_conicity
     from ..contact.quasilinear import origin
-    from ..contact.summary import finite
+    from ..contact.summary import conicity_data, conicity_text
     from ..present import contact_figures as figures
     from ..present.tables import conicity_csv
 
@@ -80,6 +80,4 @@ def cmd_conicity(args):
     figure = figures.conicity_figure(equivalent_conicity(table), title=title)
     files = [out.write_text("conicity.csv", conicity_csv(curve)),
              out.save_figure("conicity.png", figure)]  # fmt: skip
-    data = {**{key: finite(value) for key, value in curve.as_dict().items()},
-            "setup": origin(table)}  # fmt: skip
-    show(args, data, f"{origin(table)}; level wheelset (EN 15302)\n{curve.text()}", files)
+    show(args, conicity_data(table, curve), conicity_text(table, curve), files)

@@ -92,4 +92,3 @@ def _curves(args):
         for speed in speeds
     ]
     return curves, ("speed" if len(speeds) > 1 else "radius")
-    # fmt: skip

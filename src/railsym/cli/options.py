@@ -318,11 +318,6 @@ def _rolling_radius(text):
     return value
 
 
-def _speed_value(text):
-    """A speed or a step of speed [km/h, or with a unit]: positive and bounded."""
-    return _speed(text)
-
-
 #: Lengths on the command line: a bare number is in mm (a kick of 1 is 1 mm).
 _LENGTHS = {"mm": 1e-3, "m": 1.0, "cm": 1e-2}
 MAX_KICK_MM = MAX_KICK_M * 1e3

@@ -95,7 +95,6 @@ def _layout(args, nonlinear, distance):
         distance_m=distance,
         transition_m=TRANSITION_M if args.transition is None else args.transition,
     )
-    # fmt: skip
 
 
 def _setup(args):

@@ -72,4 +72,3 @@ def cmd_view(args):
         f"km/h)\npage written: {path} ({size / 1e3:.0f} kB in {seconds:.1f} s)"
     )
     show(args, data, text, contact=False)
-    # fmt: skip

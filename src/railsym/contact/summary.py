@@ -33,6 +33,17 @@ def table_data(table) -> dict:
     }  # fmt: skip
 
 
+def conicity_data(table, curve) -> dict:
+    """The conicity curve of the table's pair and what it was made of, for JSON."""
+    return {**{key: finite(value) for key, value in curve.as_dict().items()},
+            "setup": origin(table)}  # fmt: skip
+
+
+def conicity_text(table, curve) -> str:
+    """The pair and track, the level wheelset of EN 15302 and the conicity table."""
+    return f"{origin(table)}; level wheelset (EN 15302)\n{curve.text()}"
+
+
 def table_text(table) -> str:
     """Where the table came from, its range and flange contact, the centred contact,
     unlike wheels' equilibrium shift and each contact-point jump."""
