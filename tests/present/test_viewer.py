@@ -192,7 +192,7 @@ def test_the_report_links_the_page_and_shows_a_still_of_the_critical_mode(coach,
     options = ReportOptions(  # the default set hunts from 439.5 km/h
         points=30, with_sensitivity=False, track=None, speed_range=(5 * KMH, 500 * KMH)
     )
-    text = build(coach, OutputFolder(tmp_path), options=options).read_text()
+    text = build(coach, OutputFolder(tmp_path), options=options).path.read_text()
     assert "[modes.html](modes.html)" in text and "![mode losing stability first]" in text
     assert (tmp_path / "critical_mode.png").stat().st_size > 10_000
     data = embedded_data((tmp_path / "modes.html").read_text())
