@@ -277,3 +277,20 @@ def test_study_on_a_dask_local_cluster_equals_the_local_run(tmp_path):
     a, _ = study.run(coach, plan, tmp_path / "local")
     b, _ = study.run(coach, plan, tmp_path / "dask", scheduler="local", workers=2, chunk=3)
     assert a.read_text() == b.read_text()
+
+
+def test_swept_values_are_in_model_units_and_checked_before_any_run():
+    """A sweep's values (railsym.linear.sensitivity.swept_values): typed ones with their
+    unit converted, --percent's nine about the vehicle's value, a value outside the
+    parameter's domain refused by name before anything runs."""
+    from railsym.errors import ParameterError
+    from railsym.linear.sensitivity import swept_values
+
+    wheelset = vehicle("wheelset_restrained")
+    assert swept_values(wheelset, "restraint_lateral_stiffness", ["5 MN/m", 2e6]) == [5e6, 2e6]
+    around = swept_values(wheelset, "conicity", percent=10)
+    base = wheelset["conicity"]
+    assert len(around) == 9
+    assert around[0] == pytest.approx(0.9 * base) and around[-1] == pytest.approx(1.1 * base)
+    with pytest.raises(ParameterError, match="sweep: parameter 'conicity' = -1"):
+        swept_values(wheelset, "conicity", [0.1, -1])
