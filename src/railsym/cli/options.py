@@ -23,7 +23,6 @@ from ..errors import InputError, RailsymError
 from ..nonlinear.geometry import MAX_SMOOTHING_M
 from ..nonlinear.inputs import MAX_DURATION_S, MAX_KICK_M
 from ..nonlinear.simulate import MAX_SAMPLE_RATE_HZ
-from ..studies.calibration import MAX_CONFLICT_SIZE as MAX_CONFLICT_SIZE
 from ..units import KMH, check_speed_range, parse_speed
 
 #: Bounds that keep time and memory sane: a count beyond them is a typing mistake.
@@ -319,11 +318,6 @@ def _rolling_radius(text):
     return value
 
 
-def _speed_value(text):
-    """A speed or a step of speed [km/h, or with a unit]: positive and bounded."""
-    return _speed(text)
-
-
 #: Lengths on the command line: a bare number is in mm (a kick of 1 is 1 mm).
 _LENGTHS = {"mm": 1e-3, "m": 1.0, "cm": 1e-2}
 MAX_KICK_MM = MAX_KICK_M * 1e3
@@ -487,11 +481,12 @@ def given(args, option) -> bool:
     return option in getattr(args, "_given", set())
 
 
-def refuse_unused(args, option, reason):
-    """An option that has no effect with the other options given is an error, not
-    silently ignored."""
-    if given(args, option):
-        raise InputError(f"{option} has no effect {reason}")
+def refuse_unused(args, options, reason):
+    """An option (a flag, or each of several) that has no effect with the other options
+    given is an error, not silently ignored."""
+    for option in (options,) if isinstance(options, str) else options:
+        if given(args, option):
+            raise InputError(f"{option} has no effect {reason}")
 
 
 def add(parser, *flags, kind=None, **options):

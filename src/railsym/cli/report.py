@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from ..nonlinear.inputs import DURATION_S, KICK_M
-from ..nonlinear.system import CREEP_LAW, FRICTION
 from ..units import KMH
 from .common import (
     cant_base_of,
@@ -18,9 +16,6 @@ from .common import (
 from .nonlinear import profiles_of, refuse_one_wheel
 from .options import MAX_RUNS, refuse_unused
 
-#: At most this many speeds in the simulation section: each is a run and a figure.
-MAX_KICK_RUNS = MAX_RUNS
-
 
 def register(command):
     command("report", "write a Markdown report with figures into the output folder", cmd_report,
@@ -30,7 +25,6 @@ def register(command):
 
 
 def cmd_report(args):
-    from ..linear.stability import critical_speed
     from ..present import report
     from ..present.progress import bar
     from ..ride_quality.response import spectrum
@@ -61,22 +55,9 @@ def cmd_report(args):
         simulation=runs, hunting=hunting, curving=curving, cant_base_mm=cant_base,
         tradeoff=tradeoff,
     )  # fmt: skip
-    steps = 1 + (0 if args.no_sensitivity else len(vehicle.model.parameter_names))
-    with bar(steps, "report", quiet=args.quiet) as advance:
-        path = report.build(vehicle, out, options=options, progress=advance)
-    crit = critical_speed(vehicle, speed_range=args.speed_range)  # the report's, cached
-    speed = crit.critical_speed
-    lines = [f"{vehicle.title}, parameter set {vehicle.parameter_set}:",
-             f"  {crit.status} (linear model)"]  # fmt: skip
-    if crit.mode is not None:
-        lines.append(f"  mode losing stability first: {crit.mode.name} "
-                     f"({crit.mode.frequency_hz:.2f} Hz)")  # fmt: skip
-    data = {
-        "report": str(path),
-        "linear_critical_speed_km_h": None if speed is None else round(speed / KMH, 2),
-    }
-    show(args, data, "\n".join([*lines, f"report written: {path}"]))
-    # fmt: skip
+    with bar(report.steps(vehicle, options), "report", quiet=args.quiet) as advance:
+        written = report.build(vehicle, out, options=options, progress=advance)
+    show(args, written.as_dict(), written.text())
 
 
 def _needs_profiles(args, option):
@@ -99,39 +80,15 @@ def _curving(args):
 
 def _tradeoff(args, vehicle):
     """The trade-off section's options, every input checked (None: no section)."""
-    from ..nonlinear.system import Contact
-    from ..present.curving import CurvingOptions
     from ..present.tradeoff import TradeoffOptions
-    from ..studies.tradeoff import check_curving, check_inputs
 
     if not args.tradeoff:
         refuse(args.curve, "--curve has no effect without --tradeoff")
         return None
     _needs_profiles(args, "--tradeoff")
-    curving = CurvingOptions()
-    contact = Contact(
-        profiles=profiles_of(args),
-        creep=curving.creep,
-        friction=curving.friction,
-        surface=None,
-        smoothing=curving.smoothing,
-    )
-    options = TradeoffOptions(
-        vary=vary_of(args.tradeoff, vehicle, "--tradeoff"),
-        curves=tuple(steady_curves(args)),
-        contact=contact,
-    )
-    check_inputs(
-        vehicle,
-        vary=options.vary,
-        points=options.points,
-        curves=options.curves,
-        objective=options.objective,
-        contact=contact,
-    )
-    check_curving(vehicle, options.curves, contact=contact)
-    return options
-    # fmt: skip
+    vary = vary_of(args.tradeoff, vehicle, "--tradeoff")
+    return TradeoffOptions.checked(vehicle, vary=vary, curves=steady_curves(args),
+                                   profiles=profiles_of(args))  # fmt: skip
 
 
 def _kick_runs(args, vehicle):
@@ -141,10 +98,9 @@ def _kick_runs(args, vehicle):
     if not args.simulate:
         return None
     refuse(
-        len(args.simulate) > MAX_KICK_RUNS,
-        f"--simulate takes at most {MAX_KICK_RUNS} speeds, got {len(args.simulate)}",
+        len(args.simulate) > MAX_RUNS,
+        f"--simulate takes at most {MAX_RUNS} speeds, got {len(args.simulate)}",
     )
-    runs = KickRuns(speeds=tuple(args.simulate), kick=KICK_M, duration=DURATION_S,
-                    creep=CREEP_LAW, friction=FRICTION)  # fmt: skip
+    runs = KickRuns(speeds=tuple(args.simulate))
     kick_vehicle(vehicle, runs)  # a model without wheel-rail contacts is refused here
     return runs

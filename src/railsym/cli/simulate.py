@@ -12,15 +12,11 @@ import json
 import sys
 
 from ..curving.dynamic import TRANSITION_M
-from ..nonlinear.inputs import DURATION_S, KICK_M
-from ..nonlinear.system import CREEP_LAW, FRICTION, RAIL, WHEEL
 from ..units import KMH
 from .common import cant_base_of, dry_run, output_folder, refuse
 from .nonlinear import base_vehicle, check_two_point, nonlinear_contact
 from .options import MAX_RUNS, refuse_unused
 
-#: The defaults of a run, the library's (the report's simulation section takes them too).
-__all__ = ["CREEP_LAW", "DURATION_S", "FRICTION", "KICK_M", "RAIL", "WHEEL", "register"]
 #: A synthesised track is this much longer than the distance the leading axle runs, for
 #: the trailing axles (a coach is about 25 m long).
 TRACK_MARGIN_M = 100.0
@@ -78,12 +74,10 @@ def _layout(args, nonlinear, distance):
 
     curved = ("--cant", "--transition", "--direction")
     if not (args.layout or args.curve):
-        for option in (*curved, "--cant-base"):
-            refuse_unused(args, option, "without --curve or --layout")
+        refuse_unused(args, (*curved, "--cant-base"), "without --curve or --layout")
         return None
     if args.layout:
-        for option in curved:
-            refuse_unused(args, option, "with --layout (the file gives its curves)")
+        refuse_unused(args, curved, "with --layout (the file gives its curves)")
         csv = str(args.layout).lower().endswith(".csv")
         base = cant_base_of(args, cant_mm=args.cant) if csv else args.cant_base
         layout = read_layout(args.layout, cant_base_mm=base)
@@ -101,7 +95,6 @@ def _layout(args, nonlinear, distance):
         distance_m=distance,
         transition_m=TRANSITION_M if args.transition is None else args.transition,
     )
-    # fmt: skip
 
 
 def _setup(args):

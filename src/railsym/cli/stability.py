@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 from ..curving.steady import CONTACT_SMOOTHING_MM as CURVING_SMOOTHING_MM
-from ..errors import AnalysisError, InputError, ParameterError, RailsymError
+from ..errors import InputError, RailsymError
 from ..hunting.excitation import EXCITATION_DURATION_S
 from .common import (
     dry_run,
@@ -80,8 +80,7 @@ def cmd_critical_speed(args):
 
     if args.nonlinear:
         return _nonlinear_verdict(args)
-    for option in (*BRANCH_OPTIONS, *METHOD_OPTIONS):
-        refuse_unused(args, option, "without --nonlinear")
+    refuse_unused(args, (*BRANCH_OPTIONS, *METHOD_OPTIONS), "without --nonlinear")
     vehicle = load_vehicle(args)
     if dry_run(args):
         return 0
@@ -106,7 +105,6 @@ def cmd_locus(args):
     import numpy as np
 
     from ..linear.locus import root_locus
-    from ..linear.stability import critical_speed
     from ..present import plots, tables
     from ..present.progress import bar
 
@@ -116,9 +114,7 @@ def cmd_locus(args):
         return 0
     with bar(args.points, "root locus", quiet=args.quiet) as advance:
         locus = root_locus(vehicle, np.linspace(*args.speed_range, args.points), progress=advance)
-    crit = critical_speed(vehicle, speed_range=args.speed_range)
-    figures = {"locus.png": plots.locus_figure(locus, crit),
-               "damping.png": plots.damping_figure(locus, critical=crit)}  # fmt: skip
+    figures = plots.locus_figures(vehicle, locus)
     files = [out.write_text("locus.csv", tables.locus_csv(locus))]
     files += [out.save_figure(name, fig) for name, fig in figures.items()]
     data = {"files": [], "least_stable_mode": locus.label(locus.least_stable_mode())}
@@ -133,8 +129,7 @@ def cmd_sensitivity(args):
 
     if args.curve:
         return _curving_sensitivity(args)
-    for option in CURVING_OPTIONS:
-        refuse_unused(args, option, "without --curve")
+    refuse_unused(args, CURVING_OPTIONS, "without --curve")
     if args.method != "fd":
         refuse_unused(args, "--step", "without --method fd")
     vehicle = load_vehicle(args)
@@ -155,32 +150,26 @@ def _curving_sensitivity(args):
     """sensitivity --curve: every input checked (the curve, the contact, the parameter
     names), then the steady state and its exact elasticities (railsym.studies
     .curving_sensitivity)."""
-    from ..curving.derivatives import parameter_names
-    from ..curving.steady import CurvingProblem
+    from ..curving.derivatives import matching_parameters
     from ..present import plots, tables
-    from ..studies.curving_sensitivity import curving_sensitivity
+    from ..studies.curving_sensitivity import check, curving_sensitivity
     from ..studies.tradeoff import curve_short
 
-    for option in ("--speed-range", "--method", "--step"):
-        refuse_unused(args, option, "with --curve (the critical speed's)")
+    refuse_unused(
+        args, ("--speed-range", "--method", "--step"), "with --curve (the critical speed's)"
+    )
     refuse(len(args.curve) > 1, "--curve given twice: give it once")
     (curve,) = steady_curves(args)
     vehicle = base_vehicle(args)
     contact = nonlinear_contact(args)
     nonlinear = contact.on(vehicle)
-    names = _matching(args.parameters, parameter_names(nonlinear))
-    try:  # each axle on its own body (the linear curving is not differentiated)
-        CurvingProblem(nonlinear, curve, compiled=False)
-    except ParameterError as exc:
-        raise InputError(str(exc).partition("; use the linear curving")[0]) from None
+    names = matching_parameters(nonlinear, args.parameters)
+    check(nonlinear, curve)
     out = output_folder(args)
     if dry_run(args):
         return 0
     result = curving_sensitivity(nonlinear, curve, parameters=names, objectives=[args.objective])
-    found = result.objectives[args.objective]
-    if found.why:  # no number where the objective has none or no derivative
-        what = "has no value" if found.value is None else "is not differentiable here"
-        raise AnalysisError(f"the {found.words} {what}: {found.why}")
+    found = result.objectives[args.objective].answered()
     figure = plots.tornado_figure(
         found.rows,
         vehicle.name,
@@ -193,38 +182,9 @@ def _curving_sensitivity(args):
     show(args, data, result.text(args.objective, contact_words=contact.words()), files)
 
 
-def _matching(patterns, names):
-    """The names among `names` (the model's parameters and the creep law's) matching any
-    of the --parameters patterns, or None (all)."""
-    import fnmatch
-
-    from ..vehicle.parameters import suggest
-
-    out = []
-    for pattern in patterns or ():
-        matched = [n for n in names if fnmatch.fnmatchcase(n, pattern)]
-        refuse(not matched, f"--parameters {pattern}: no parameter of the model or the creep "
-               f"law matches{suggest(pattern, names)}")  # fmt: skip
-        out += [n for n in matched if n not in out]
-    return out or None
-
-
-def _sweep_values(args, vehicle):
-    """The swept values in model units, each checked against the parameter's domain."""
-    from ..linear.sensitivity import percent_values
-    from ..vehicle.parameters import check_value
-
-    spec = vehicle.model.spec(args.parameter)
-    values = args.values
-    if args.percent is not None:
-        values = percent_values(vehicle[args.parameter], args.percent)
-    return [check_value(spec, v, "sweep") for v in values]
-
-
 def _check_sweep_options(args):
     if args.amplitudes is not None:
-        refuse_unused(args, "--amplitude", "with --amplitudes")
-        refuse_unused(args, "--parameter", "with --amplitudes")
+        refuse_unused(args, ("--amplitude", "--parameter"), "with --amplitudes")
         refuse(args.map, "--map has no effect with --amplitudes")
         refuse(args.wheel is None or args.rail is None,
                "--amplitudes needs the profiles: give --wheel and --rail")  # fmt: skip
@@ -235,18 +195,17 @@ def _check_sweep_options(args):
 
 
 def cmd_sweep(args):
-    from ..linear.sensitivity import sweep
+    from ..linear.sensitivity import sweep, swept_values
     from ..present.progress import bar
     from ..studies.amplitude import amplitude_sweep
 
     if args.nonlinear:
         return cmd_nonlinear_sweep(args)
-    for option in (*BRANCH_OPTIONS, "--workers", "--scheduler"):
-        refuse_unused(args, option, "without --nonlinear")
+    refuse_unused(args, (*BRANCH_OPTIONS, "--workers", "--scheduler"), "without --nonlinear")
     _check_sweep_options(args)
     vehicle = load_vehicle(args)
     if args.amplitudes is None:
-        values = _sweep_values(args, vehicle)
+        values = swept_values(vehicle, args.parameter, args.values, percent=args.percent)
         swept = [t for t in args.overrides + args.scale if t.partition("=")[0] == args.parameter]
         if swept:
             raise InputError(
@@ -373,6 +332,7 @@ def _nonlinear_case(args):
 def _nonlinear_values(args, vehicle):
     """The swept values: of a contact quantity read by its option's kind, of a model
     parameter checked in its domain; the swept quantity's own option refused."""
+    from ..linear.sensitivity import swept_values
     from ..studies.nonlinear import CONTACT_QUANTITIES
 
     name = args.parameter
@@ -380,7 +340,7 @@ def _nonlinear_values(args, vehicle):
         for text in args.overrides + args.scale:
             refuse(text.partition("=")[0].strip() == name,
                    f"--set/--scale {text!r}: {name} is the swept parameter")  # fmt: skip
-        return _sweep_values(args, vehicle)
+        return swept_values(vehicle, args.parameter, args.values, percent=args.percent)
     refuse_unused(args, "--" + name.replace("_", "-"), f"when {name} is swept (--values)")
     refuse(args.values is None, f"--percent works on a model parameter: give the values of {name}")
     try:
