@@ -105,7 +105,10 @@ def random_parameters(model, seed, spread=0.3):
 
 def run(capsys, *argv):
     """Exit status, stdout and stderr of a railsym command run in this process (a usage
-    error is argparse's exit)."""
+    error is argparse's exit). Without a compiler, stderr leaves out the note that the
+    NumPy backend runs: a process prints it once, at the first model it loads, so which
+    test would see it depends on how the tests are shared among the workers (the note
+    itself is tests/generator/test_generate.py's)."""
     from railsym.cli import main
 
     try:
@@ -113,7 +116,12 @@ def run(capsys, *argv):
     except SystemExit as usage:
         code = usage.code
     out, err = capsys.readouterr()
-    return code, out, err
+    kept = [line for line in err.splitlines(True) if not line.startswith(COMPILER_NOTE)]
+    return code, out, "".join(kept)
+
+
+#: The start of the one line a process without a compiler prints when it loads a model.
+COMPILER_NOTE = "railsym: cannot compile "
 
 
 def cpu_seconds(pid):
