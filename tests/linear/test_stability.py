@@ -294,3 +294,14 @@ def test_swept_values_are_in_model_units_and_checked_before_any_run():
     assert around[0] == pytest.approx(0.9 * base) and around[-1] == pytest.approx(1.1 * base)
     with pytest.raises(ParameterError, match="sweep: parameter 'conicity' = -1"):
         swept_values(wheelset, "conicity", [0.1, -1])
+
+
+def test_a_critical_speed_found_without_a_damping_threshold_prints_its_text():
+    """The text of a result without a threshold (the library's default) has the verdict
+    and no line about damping below a threshold that was never asked for; with one, it
+    has that line (the text once failed on the missing threshold)."""
+    coach = vehicle("icf37")
+    plain = critical_speed(coach, speed_range=(5 * KMH, 400 * KMH)).text()
+    assert "status:" in plain and "least damping ratio" not in plain
+    asked = critical_speed(coach, speed_range=(5 * KMH, 400 * KMH), damping_threshold=0.05)
+    assert "least damping ratio (lateral modes below 20 Hz) below 0.05:" in asked.text()

@@ -244,8 +244,9 @@ class CriticalSpeed:
         spans = ", ".join(f"{i.low / KMH:.1f}-{i.high / KMH:.1f} km/h"
                           + (f" ({i.modes[0].name})" if i.modes else "")
                           for i in self.threshold_intervals)  # fmt: skip
-        lines.append("least damping ratio (lateral modes below 20 Hz) below "
-                     f"{self.damping_threshold:g}: {spans or 'nowhere in range'}")  # fmt: skip
+        if self.damping_threshold is not None:  # asked for: where the damping is below it
+            lines.append("least damping ratio (lateral modes below 20 Hz) below "
+                         f"{self.damping_threshold:g}: {spans or 'nowhere in range'}")  # fmt: skip
         if self.undamped:
             names = ", ".join(f"{m.name} ({m.frequency_hz:.2f} Hz)" for m in self.undamped)
             lines.append(f"undamped modes: {names}: add damping, or these are not a stability "
