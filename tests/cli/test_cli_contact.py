@@ -8,15 +8,15 @@ import shlex
 
 import numpy as np
 import pytest
-from conftest import DATA, ROOT, commands, en15302_reference, run
+from conftest import DATA, ROOT, commands, run
 
 from railsym.contact import (
-    conicity_of_delta_r,
     contact_table,
     equivalent_conicity,
     s1002,
     track_setup,
 )
+from railsym.contact.summary import conicity_data, conicity_text
 
 PAIR = ["--wheel", "S1002", "--rail", "60E1", "--gauge", "1435", "--inclination", "1:40"]
 
@@ -367,52 +367,29 @@ E1 = ["--wheel", "EN15302-A", "--rail", "EN15302-rail-A", "--gauge", "1435", "--
       "1360", "--inclination", "1:20"]  # fmt: skip
 
 
-def e1_turned_into_one_smaller_wheel(radius_difference_mm):
-    """EN 15302 case E1's reference delta_r, with one wheel's rolling radius smaller by
-    `radius_difference_mm` (positive: the right one): for the level wheelset each wheel's
-    contact point does not depend on its radius, so its rolling radius, and delta_r =
-    r_left - r_right, moves by that much exactly. Returns (shift grid, delta_r); the
-    conicity by Annex B of it is the reference for that set-up (as Annex E5-E8's, whose
-    results are not in the data, with one wheel of 918 mm)."""
-    y, delta_r, _ = en15302_reference("E1")
-    return y, delta_r + radius_difference_mm
-
-
 @pytest.mark.parametrize(
-    "radii, difference",
-    [(["--rolling-radius-right", "459"], 1.0),
-     (["--rolling-radius", "459", "--rolling-radius-right", "460"], -1.0)],
+    "radii, left_mm, right_mm",
+    [(["--rolling-radius-right", "459"], 460.0, 459.0),
+     (["--rolling-radius", "459", "--rolling-radius-right", "460"], 459.0, 460.0)],
 )  # fmt: skip
-def test_one_wheel_of_918_mm_moves_the_oscillation_off_centre(capsys, tmp_path, radii, difference):
-    """E1 with one wheel 1 mm smaller in radius: the equivalent conicity about the
-    oscillation's own centre within the EN 15302 tolerance of the reference delta_r's, at
-    every reference amplitude whose oscillation that delta_r still holds (1 to 5.4 mm:
-    its centre lies 2.6 mm off), and the centre and the equilibrium shift where that
-    delta_r puts them (within 0.1 mm: the reference and our delta_r differ by up to 0.15
-    mm on this conformal tread); on the side of the smaller wheel."""
-    y, delta_r = e1_turned_into_one_smaller_wheel(difference)
-    reachable = conicity_of_delta_r(y, delta_r)  # every 0.1 mm its delta_r holds
-    reference_amplitudes = np.loadtxt(DATA / "en15302" / "en15302_E1_conicity.dat")[:, 0]
-    amplitudes = reference_amplitudes[reference_amplitudes <= reachable.amplitude_mm[-1] + 1e-9]
-    assert amplitudes.min() == 1.0 and amplitudes.max() == pytest.approx(5.4)
-    expected = conicity_of_delta_r(y, delta_r, amplitudes)
-    argv = ["conicity", *E1, *radii, "--amplitudes", *[f"{a:g}" for a in amplitudes]]
+def test_the_rolling_radii_reach_the_conicity_as_the_librarys(
+    capsys, tmp_path, radii, left_mm, right_mm
+):
+    """--rolling-radius and --rolling-radius-right are the track's radii: the JSON and the
+    text are the library's answer for that set-up (the physics of one wheel of 918 mm is
+    tests/contact/test_contact_unlike_wheels.py's)."""
+    track = track_setup(1435, flange_back_mm=1360, inclination="1:20",
+                        rolling_radius_mm=left_mm, rolling_radius_right_mm=right_mm)  # fmt: skip
+    table = contact_table("EN15302-A", "EN15302-rail-A", track)
+    argv = ["conicity", *E1, *radii, "--amplitudes", "1", "3", "5.4"]
     code, text, _ = run(capsys, *argv, "--json", "--output", str(tmp_path))
     assert code == 0
     data = json.loads(text)
-    ours = np.array(data["equivalent_conicity"])
-    tolerance = np.minimum(0.05, 0.5 * expected.klingel)
-    assert np.all(np.abs(ours - expected.klingel) <= tolerance)
-    assert np.abs(np.array(data["centre_mm"]) - expected.centre_mm).max() < 0.1
-    assert data["equilibrium_shift_mm"] == pytest.approx(expected.equilibrium_mm, abs=0.1)
-    assert -np.sign(difference) * data["equilibrium_shift_mm"] > 2.5  # towards the smaller
-    assert "rolling radii" in data["setup"]
-    code, text, _ = run(capsys, *argv[: -len(amplitudes)], "3", "--output", str(tmp_path))
+    assert data.pop("files") == [str(tmp_path / "conicity.csv"), str(tmp_path / "conicity.png")]
+    assert data == conicity_data(table, equivalent_conicity(table, [1.0, 3.0, 5.4]))
+    code, text, _ = run(capsys, *argv[:-3], "3", "--output", str(tmp_path))
     assert code == 0
-    lines = text.splitlines()
-    assert lines[1].startswith(f"equilibrium shift {data['equilibrium_shift_mm']:.3f} mm")
-    assert lines[2].split()[-2:] == ["centre", "[mm]"]
-    assert float(lines[3].split()[-1]) == pytest.approx(data["centre_mm"][20], abs=5e-4)
+    assert text.startswith(conicity_text(table, equivalent_conicity(table, [3.0])) + "\n")
 
 
 def test_a_symmetric_pair_runs_about_the_centre_and_prints_as_before(capsys, tmp_path):
