@@ -13,10 +13,11 @@ from conftest import DATA, ROOT, commands, run
 from railsym.contact import (
     contact_table,
     equivalent_conicity,
+    linear_contact,
     s1002,
     track_setup,
 )
-from railsym.contact.summary import conicity_data, conicity_text
+from railsym.contact.summary import conicity_data, conicity_text, table_data
 
 PAIR = ["--wheel", "S1002", "--rail", "60E1", "--gauge", "1435", "--inclination", "1:40"]
 
@@ -392,11 +393,10 @@ def test_the_rolling_radii_reach_the_conicity_as_the_librarys(
     assert text.startswith(conicity_text(table, equivalent_conicity(table, [3.0])) + "\n")
 
 
-def test_a_symmetric_pair_runs_about_the_centre_and_prints_as_before(capsys, tmp_path):
-    code, text, _ = run(capsys, "conicity", *E1, "--amplitudes", "3", "--json",
-                        "--output", str(tmp_path))  # fmt: skip
-    data = json.loads(text)
-    assert data["equilibrium_shift_mm"] == 0.0 and abs(data["centre_mm"][0]) < 1e-9
+def test_a_symmetric_pair_named_in_full_prints_as_before(capsys, tmp_path):
+    """--wheel-right with the left wheel and both radii at their default is the plain
+    set-up: the same text, no centre column (the physics is
+    tests/contact/test_contact_unlike_wheels.py's)."""
     same = ["--wheel-right", "EN15302-A", "--rolling-radius", "460",
             "--rolling-radius-right", "460"]  # fmt: skip
     _, alike, _ = run(capsys, "conicity", *E1, *same, "--amplitudes", "3",
@@ -405,47 +405,29 @@ def test_a_symmetric_pair_runs_about_the_centre_and_prints_as_before(capsys, tmp
     assert alike == plain and "centre" not in plain and "equilibrium" not in plain
 
 
-def test_each_wheel_reads_its_own_profile_on_its_rail(capsys, tmp_path):
-    """--wheel A --wheel-right I (EN 15302 E9's kind of pair): the level wheelset lowers
-    each wheel onto its rail alone, so the left columns are case E1's table's and the
-    right ones case E4's (each checked against the standard in test_contact_en15302.py),
-    and delta_r = r_left - r_right of the two."""
+def test_wheel_right_gives_the_librarys_table_of_the_pair(capsys, tmp_path):
+    """contact --wheel A --wheel-right I prints the library's table of the pair (what each
+    wheel reads is tests/contact/test_contact_unlike_wheels.py's)."""
     code, text, _ = run(capsys, "contact", *E1, "--wheel-right", "EN15302-I", "--json",
                         "--output", str(tmp_path))  # fmt: skip
     assert code == 0
     data = json.loads(text)
-    assert "EN15302-A (left) / EN15302-I (right)" in data["setup"]
+    data.pop("files")
     track = track_setup(1435, flange_back_mm=1360, inclination="1:20")
-    left = contact_table("EN15302-A", "EN15302-rail-A", track)
-    right = contact_table("EN15302-I", "EN15302-rail-A", track)
-    y = np.array(data["rail_level_shift_mm"])
-    pairs = (("rolling_radius_left_mm", left), ("rolling_radius_right_mm", right),
-             ("contact_angle_left_rad", left), ("contact_y_right_mm", right))  # fmt: skip
-    for key, table in pairs:
-        inside = (y >= table.range_mm[0] - 1e-9) & (y <= table.range_mm[1] + 1e-9)
-        assert inside.sum() > 250  # all but the rows beyond the other wheel's flange
-        rows = np.searchsorted(table.shift_mm, y[inside] - 1e-9)
-        assert np.abs(np.array(data[key])[inside] - table[key][rows]).max() < 1e-9, key
-    radii = np.subtract(data["rolling_radius_left_mm"], data["rolling_radius_right_mm"])
-    assert np.allclose(radii, data["delta_r_mm"])
-    centred = int(np.argmin(np.abs(y)))
-    assert data["delta_r_mm"][centred] != 0.0 and data["equilibrium_shift_mm"] != 0.0
+    table = contact_table(("EN15302-A", "EN15302-I"), "EN15302-rail-A", track)
+    assert data == json.loads(json.dumps(table_data(table)))
 
 
-def test_one_rolling_radius_for_both_wheels_moves_r0_and_keeps_the_conicity(capsys):
-    """--rolling-radius 457.5 (ICF's 915 mm wheels): both wheels' radii move by 2.5 mm, so
-    delta_r and the conicity stay and r0 falls by 2.5 mm, and the origin says so."""
+def test_one_rolling_radius_for_both_wheels_is_the_librarys_contact(capsys):
+    """--rolling-radius 457.5 is both wheels' radius: the contact an analysis reports is
+    the library's for that track (r0 and the conicity are
+    tests/contact/test_contact_unlike_wheels.py's)."""
     argv = ["modes", "--model", "wheelset_knife_edge", "--speed", "36", *PAIR, "--json"]
-    _, plain, _ = run(capsys, *argv)
     code, small, _ = run(capsys, *argv, "--rolling-radius", "457.5")
     assert code == 0
-    plain, small = json.loads(plain)["contact"], json.loads(small)["contact"]
-    assert small["values"]["conicity"] == pytest.approx(plain["values"]["conicity"], abs=1e-9)
-    assert small["values"]["rolling_radius"] == pytest.approx(
-        plain["values"]["rolling_radius"] - 2.5e-3, abs=1e-9
-    )
-    assert small["origin"].endswith("rolling radius 457.5 mm")
-    assert small["equilibrium_shift_mm"] == 0
+    track = track_setup(1435, inclination="1:40", rolling_radius_mm=457.5)
+    contact = linear_contact(contact_table("S1002", "60E1", track))
+    assert json.loads(small)["contact"] == json.loads(json.dumps(contact.as_dict()))
 
 
 def test_a_linear_analysis_runs_about_the_equilibrium_of_unlike_wheels(capsys):
