@@ -69,20 +69,17 @@ def readme_e1_command():
 
 def test_en15302_case_e1_as_the_readme_runs_it(capsys, tmp_path):
     """The documented command for Annex E case E1 (wheels A, rail A, 1:20), as written there,
-    and the same set-up at every reference amplitude: the equivalent conicity within the
-    tolerance of EN 15302 (+-min(0.05, 0.5 tan gamma_e)) of the reference."""
-    reference = np.loadtxt(DATA / "en15302" / "en15302_E1_conicity.dat")
+    prints the library's conicity of that set-up (which is within EN 15302's tolerance of
+    the reference at every amplitude: tests/contact/test_contact_en15302.py)."""
     argv = readme_e1_command()
     assert argv[argv.index("--inclination") + 1] == "1:20"
-    everywhere = argv[: argv.index("--amplitudes") + 1] + [f"{a:g}" for a in reference[:, 0]]
-    for command in (argv, everywhere):
-        code, text, _ = run(capsys, *command, "--json", "--output", str(tmp_path))
-        assert code == 0
-        data = json.loads(text)
-        rows = [int(np.argmin(np.abs(reference[:, 0] - a))) for a in data["amplitude_mm"]]
-        assert np.allclose(reference[rows, 0], data["amplitude_mm"])
-        ours, expected = np.array(data["equivalent_conicity"]), reference[rows, 1]
-        assert np.all(np.abs(ours - expected) <= np.minimum(0.05, 0.5 * expected))
+    code, text, _ = run(capsys, *argv, "--json", "--output", str(tmp_path))
+    assert code == 0
+    data = json.loads(text)
+    amplitudes = [float(a) for a in argv[argv.index("--amplitudes") + 1 :]]
+    track = track_setup(1435, flange_back_mm=1360, inclination="1:20", rolling_radius_mm=460)
+    table = contact_table("EN15302-A", "EN15302-rail-A", track)
+    assert data["equivalent_conicity"] == equivalent_conicity(table, amplitudes).klingel.tolist()
 
 
 def test_a_two_column_wheel_file_works_as_it_is(capsys, tmp_path):
