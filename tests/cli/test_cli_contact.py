@@ -83,21 +83,20 @@ def test_en15302_case_e1_as_the_readme_runs_it(capsys, tmp_path):
 
 
 def test_a_two_column_wheel_file_works_as_it_is(capsys, tmp_path):
-    """S1002's points in two columns (y, z in mm, EN 15302 orientation), no header: the
-    same conicity as the built-in profile (the points written in full: the tread's contact
-    is nearly conformal, and points rounded to 1e-6 mm move its conicity by 2e-4)."""
+    """A wheel file of two columns, no header, as --wheel: the command prints the library's
+    conicity of that file (that it is the built-in's is
+    tests/contact/test_contact_profiles.py's)."""
     wheel = s1002()
     path = tmp_path / "s1002.txt"
     path.write_text(
         "\n".join(f"{y!r} {z!r}" for y, z in zip(wheel.y.tolist(), wheel.z.tolist(), strict=True))
     )
     args = ["conicity", "--rail", "60E1", "--gauge", "1435", "--amplitudes", "3", "--json"]
-    _, builtin, _ = run(capsys, *args, "--wheel", "S1002", "--output", str(tmp_path / "a"))
     code, from_file, _ = run(capsys, *args, "--wheel", str(path), "--output", str(tmp_path / "b"))
     assert code == 0
-    assert json.loads(from_file)["equivalent_conicity"] == pytest.approx(
-        json.loads(builtin)["equivalent_conicity"], rel=1e-9
-    )
+    table = contact_table(path, "60E1", track_setup(1435, inclination="1:40"))
+    expected = equivalent_conicity(table, [3.0]).klingel.tolist()
+    assert json.loads(from_file)["equivalent_conicity"] == expected
 
 
 def test_an_analysis_with_profiles_says_where_the_contact_came_from(capsys):

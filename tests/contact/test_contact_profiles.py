@@ -9,11 +9,14 @@ from railsym.contact import (
     ProfileError,
     builtin_names,
     cone,
+    contact_table,
+    equivalent_conicity,
     load_profile,
     make_profile,
     read_csv,
     read_simpack,
     s1002,
+    track_setup,
 )
 from railsym.contact.builtin import _BOUNDS, s1002_radius_increase
 from railsym.errors import RailsymError
@@ -80,6 +83,22 @@ def test_two_column_file_in_the_en15302_orientation_works_as_it_is(tmp_path):
     )
     read = read_csv(path, kind="wheel")
     assert np.allclose(read.y, profile.y) and np.allclose(read.z, profile.z, atol=1e-5)
+
+
+def test_a_two_column_wheel_file_gives_the_builtins_conicity(tmp_path):
+    """S1002's points in two columns (y, z in mm, EN 15302 orientation), no header: the
+    same conicity as the built-in profile (the points written in full: the tread's contact
+    is nearly conformal, and points rounded to 1e-6 mm move its conicity by 2e-4)."""
+    wheel = s1002()
+    path = tmp_path / "s1002.txt"
+    path.write_text(
+        "\n".join(f"{y!r} {z!r}" for y, z in zip(wheel.y.tolist(), wheel.z.tolist(), strict=True))
+    )
+    track = track_setup(1435)
+    conicity = [
+        equivalent_conicity(contact_table(w, "60E1", track), [3.0]).klingel for w in ("S1002", path)
+    ]
+    assert conicity[1] == pytest.approx(conicity[0], rel=1e-9)
 
 
 def test_points_given_from_the_field_side_are_reordered_and_mirroring_undoes_itself():
