@@ -7,7 +7,13 @@ import json
 
 import pytest
 
+import railsym
 from railsym.cli import main
+from railsym.curving.curve import SteadyCurve
+from railsym.curving.results import curving_result
+from railsym.curving.steady import linear_curving
+from railsym.nonlinear import NonlinearVehicle
+from railsym.units import KMH
 
 PROFILES = ["--wheel", "S1002", "--rail", "60E1", "--gauge", "indian-broad", "--flange-back",
             "1600"]  # fmt: skip
@@ -44,13 +50,18 @@ def test_a_curve_on_profiles_gives_the_wheel_forces_and_the_criteria(capsys, tmp
 
 
 def test_the_linear_answer_on_the_cone(capsys, tmp_path):
+    """--linear gives the library's linear curving of the curve typed (its pure-rolling
+    shift is tests/curving/test_curving.py's)."""
     code, out, _ = run(capsys, "--model", "wheelset_free", "--radius", "1000", "--cant", "0",
                        "--speed", "1", "--linear", "--json", "--output", str(tmp_path))  # fmt: skip
     assert code == 0
     (curve,) = json.loads(out)["curves"]
-    # the pure-rolling shift r0 l0 / (lambda R) = 0.46 * 0.75 / (0.15 * 1000) m
-    assert curve["wheelsets"][0]["lateral_shift_mm"] == pytest.approx(2.3, rel=1e-3)
     assert curve["method"] == "linear"
+    vehicle = NonlinearVehicle(railsym.load("wheelset_free"))
+    (axle,) = curving_result(linear_curving(vehicle, SteadyCurve(1000.0, 0.0, 1 * KMH))).axles
+    (wheelset,) = curve["wheelsets"]
+    assert wheelset["lateral_shift_mm"] == axle.lateral_shift_mm
+    assert wheelset["angle_of_attack_mrad"] == axle.angle_of_attack_mrad
 
 
 @pytest.mark.parametrize(

@@ -24,6 +24,7 @@ from railsym.curving.results import curving_result
 from railsym.curving.steady import CurvingProblem, linear_curving, steady_curving
 from railsym.errors import ParameterError
 from railsym.nonlinear import NonlinearVehicle
+from railsym.units import KMH
 
 SPEED = 20.0  # m/s
 RADIUS = 1000.0
@@ -48,6 +49,13 @@ def test_a_free_wheelset_rolls_at_the_pure_rolling_shift():
     attack = -v["wheelset_mass"] * SPEED**2 / RADIUS / (2 * v["creep_lateral"])
     assert fast.angle_of_attack_mrad == pytest.approx(attack * 1e3, rel=5e-3)
     assert fast.lateral_shift_mm == pytest.approx(r0 * l0 / (lam * RADIUS) * 1e3, rel=5e-3)
+
+
+def test_at_walking_pace_the_free_wheelset_takes_the_pure_rolling_shift_to_a_thousandth():
+    """At 1 km/h on R = 1000 m no centrifugal force to speak of: the linear answer is the
+    pure-rolling shift r0 l0 / (lambda R) = 0.46 * 0.75 / (0.15 * 1000) m = 2.3 mm."""
+    got = _axles(railsym.load("wheelset_free"), speed=1 * KMH)["wheelset"]
+    assert got.lateral_shift_mm == pytest.approx(2.3, rel=1e-3)
 
 
 def test_a_restrained_wheelset_takes_the_linear_curving_closed_form():
