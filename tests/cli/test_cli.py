@@ -14,10 +14,12 @@ from conftest import (
     load,
     run,
     source_copy,
+    vehicle,
 )
 
 import railsym
 from railsym.cli import EXAMPLES, main
+from railsym.linear.stability import critical_speed
 
 
 def test_models(capsys):
@@ -213,11 +215,12 @@ def test_real_process_exit_code_and_no_traceback():
 
 
 def test_critical_speed_json(capsys):
+    """The JSON is the library's answer with the default --threshold 0.05 (its 395.9 km/h is
+    tests/linear/test_stability.py's)."""
     code, out, _ = run(capsys, "critical-speed", "--model", "wheelset_restrained", "--json")
-    data = json.loads(out)
-    assert code == 0 and data["label"] == "linear critical speed"
-    assert data["linear_critical_speed_km_h"] == pytest.approx(395.9, abs=0.1)
-    assert data["kind"] == "secondary" and data["mode"] == "wheelset lateral-yaw"
+    assert code == 0
+    expected = critical_speed(vehicle("wheelset_restrained"), damping_threshold=0.05).as_dict()
+    assert json.loads(out) == json.loads(json.dumps(expected))
 
 
 def test_files_only_under_the_output_folder(capsys, tmp_path, monkeypatch):

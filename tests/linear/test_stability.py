@@ -42,6 +42,10 @@ def test_restrained_wheelset_agrees_with_dense_scan():
     )
     assert result.secondary.speed == pytest.approx(result.critical_speed, abs=0.01 * KMH)
     assert result.primary is None
+    data = result.as_dict()
+    assert data["label"] == "linear critical speed" and data["kind"] == "secondary"
+    assert data["linear_critical_speed_km_h"] == pytest.approx(395.9, abs=0.1)
+    assert data["mode"] == "wheelset lateral-yaw"
 
 
 def test_coach_agrees_with_dense_scan():
