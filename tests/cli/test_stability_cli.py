@@ -53,8 +53,8 @@ def test_study_resumes_after_a_kill(tmp_path):
 
 def test_the_sweep_table_prints_every_window_the_csv_has_and_the_files(tmp_path, capsys):
     """icf37's paper fit on S1002/60E1 at 1 mm amplitude is stable again from 389.6 km/h
-    to the end of the range: the printed row says so, as the CSV does, and the files are
-    listed."""
+    to the end of the range (the library's answer: tests/contact/test_contact_linear.py):
+    the printed row says so, as the CSV does, and the files are listed."""
     from conftest import PAPER_FIT, run
 
     out = tmp_path / "s"

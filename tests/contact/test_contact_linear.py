@@ -221,3 +221,19 @@ def test_unlike_wheels_are_linearised_about_their_equilibrium_not_the_centre():
     plain = linear_contact(symmetric, amplitude_mm=0.0)
     assert plain.conicity == symmetric.nominal.conicity and plain.equilibrium_mm == 0.0
     assert "equilibrium" not in plain.describe() + "".join(plain.sources().values())
+
+
+def test_the_paper_fit_on_s1002_at_1_mm_is_stable_again_to_the_end_of_the_range():
+    """icf37's paper fit on S1002/60E1 (broad gauge) at 1 mm amplitude: unstable first,
+    then stable again from 389.6 km/h to the end of the range (400 km/h), the one window
+    `railsym sweep --amplitudes 1` prints."""
+    from conftest import PAPER_FIT, vehicle
+
+    from railsym.contact import on_profiles
+    from railsym.linear.stability import critical_speed
+    from railsym.units import KMH
+
+    coach = on_profiles(vehicle("icf37", PAPER_FIT), "S1002", "60E1",
+                        track_setup("indian-broad"), amplitude_mm=1.0)  # fmt: skip
+    (low, high), *_ = critical_speed(coach).stable_windows()
+    assert f"{low / KMH:.1f}-{high / KMH:.1f}" == "389.6-400.0"
