@@ -79,13 +79,19 @@ def test_sweep_shows_the_stable_window_its_csv_has(capsys, tmp_path):
     assert window in (tmp_path / "sweep.csv").read_text()
 
 
-def test_aperiodic_modes_are_ranked_by_their_decay_rate(capsys):
-    """An aperiodic mode's damping ratio is 1 whatever the parameters: its sensitivities
-    were printed as '-0'; what moves it is its decay rate."""
+def test_modes_sensitivity_prints_the_librarys_ranking(capsys):
+    """modes --sensitivity ends with the library's ranking of what moves each mode (an
+    aperiodic one's by its decay rate: tests/linear/test_derivatives.py)."""
+    from railsym.linear.derivatives import mode_sensitivities, sensitivities_text
+    from railsym.linear.modal import modes
+
     code, out, _ = run(
         capsys, "modes", "--model", "wheelset_restrained", "--speed", "80", "--sensitivity"
     )
-    assert code == 0 and " -0," not in out and not out.rstrip().endswith("-0")
-    rows = out.split("what moves each mode most")[1].splitlines()[1:]
-    assert any("(decay-rate elasticity): creep_lateral +1.1" in r for r in rows)
-    assert any("(damping ratio)" in r for r in rows)
+    assert code == 0
+    coach = vehicle("wheelset_restrained")
+    result = modes(coach, 80 * KMH)
+    found = mode_sensitivities(coach, result.speed, result.modes)
+    moves = dict(zip(map(id, result.modes), found, strict=True))
+    names = coach.model.parameter_names
+    assert out.endswith(sensitivities_text(result.pairs, moves, names) + "\n")

@@ -282,3 +282,22 @@ def test_critical_speed_search_equals_a_dense_scan_on_random_coaches():
     search_mismatches): no disagreement either way."""
     mismatches = search_mismatches(100)
     assert not mismatches[False] and not mismatches[True], mismatches
+
+
+def test_aperiodic_modes_are_ranked_by_their_decay_rate():
+    """An aperiodic mode's damping ratio is 1 whatever the parameters: its sensitivities
+    were printed as '-0'; what moves it is its decay rate (the restrained wheelset at 80
+    km/h: creep_lateral, elasticity +1.1)."""
+    from railsym.linear.derivatives import mode_sensitivities, sensitivities_text
+    from railsym.linear.modal import modes
+
+    coach = vehicle("wheelset_restrained")
+    result = modes(coach, 80 * KMH)
+    sensitivities = mode_sensitivities(coach, result.speed, result.modes)
+    found = dict(zip(map(id, result.modes), sensitivities, strict=True))
+    names = coach.model.parameter_names
+    text = sensitivities_text(result.pairs, found, names)
+    assert " -0," not in text and not text.rstrip().endswith("-0")
+    rows = text.split("what moves each mode most")[1].splitlines()[1:]
+    assert any("(decay-rate elasticity): creep_lateral +1.1" in r for r in rows)
+    assert any("(damping ratio)" in r for r in rows)
