@@ -8,15 +8,16 @@ import shlex
 
 import numpy as np
 import pytest
-from conftest import DATA, ROOT, commands, en15302_reference, run
+from conftest import DATA, ROOT, commands, run
 
 from railsym.contact import (
-    conicity_of_delta_r,
     contact_table,
     equivalent_conicity,
+    linear_contact,
     s1002,
     track_setup,
 )
+from railsym.contact.summary import conicity_data, conicity_text, table_data
 
 PAIR = ["--wheel", "S1002", "--rail", "60E1", "--gauge", "1435", "--inclination", "1:40"]
 
@@ -68,38 +69,34 @@ def readme_e1_command():
 
 def test_en15302_case_e1_as_the_readme_runs_it(capsys, tmp_path):
     """The documented command for Annex E case E1 (wheels A, rail A, 1:20), as written there,
-    and the same set-up at every reference amplitude: the equivalent conicity within the
-    tolerance of EN 15302 (+-min(0.05, 0.5 tan gamma_e)) of the reference."""
-    reference = np.loadtxt(DATA / "en15302" / "en15302_E1_conicity.dat")
+    prints the library's conicity of that set-up (which is within EN 15302's tolerance of
+    the reference at every amplitude: tests/contact/test_contact_en15302.py)."""
     argv = readme_e1_command()
     assert argv[argv.index("--inclination") + 1] == "1:20"
-    everywhere = argv[: argv.index("--amplitudes") + 1] + [f"{a:g}" for a in reference[:, 0]]
-    for command in (argv, everywhere):
-        code, text, _ = run(capsys, *command, "--json", "--output", str(tmp_path))
-        assert code == 0
-        data = json.loads(text)
-        rows = [int(np.argmin(np.abs(reference[:, 0] - a))) for a in data["amplitude_mm"]]
-        assert np.allclose(reference[rows, 0], data["amplitude_mm"])
-        ours, expected = np.array(data["equivalent_conicity"]), reference[rows, 1]
-        assert np.all(np.abs(ours - expected) <= np.minimum(0.05, 0.5 * expected))
+    code, text, _ = run(capsys, *argv, "--json", "--output", str(tmp_path))
+    assert code == 0
+    data = json.loads(text)
+    amplitudes = [float(a) for a in argv[argv.index("--amplitudes") + 1 :]]
+    track = track_setup(1435, flange_back_mm=1360, inclination="1:20", rolling_radius_mm=460)
+    table = contact_table("EN15302-A", "EN15302-rail-A", track)
+    assert data["equivalent_conicity"] == equivalent_conicity(table, amplitudes).klingel.tolist()
 
 
 def test_a_two_column_wheel_file_works_as_it_is(capsys, tmp_path):
-    """S1002's points in two columns (y, z in mm, EN 15302 orientation), no header: the
-    same conicity as the built-in profile (the points written in full: the tread's contact
-    is nearly conformal, and points rounded to 1e-6 mm move its conicity by 2e-4)."""
+    """A wheel file of two columns, no header, as --wheel: the command prints the library's
+    conicity of that file (that it is the built-in's is
+    tests/contact/test_contact_profiles.py's)."""
     wheel = s1002()
     path = tmp_path / "s1002.txt"
     path.write_text(
         "\n".join(f"{y!r} {z!r}" for y, z in zip(wheel.y.tolist(), wheel.z.tolist(), strict=True))
     )
     args = ["conicity", "--rail", "60E1", "--gauge", "1435", "--amplitudes", "3", "--json"]
-    _, builtin, _ = run(capsys, *args, "--wheel", "S1002", "--output", str(tmp_path / "a"))
     code, from_file, _ = run(capsys, *args, "--wheel", str(path), "--output", str(tmp_path / "b"))
     assert code == 0
-    assert json.loads(from_file)["equivalent_conicity"] == pytest.approx(
-        json.loads(builtin)["equivalent_conicity"], rel=1e-9
-    )
+    table = contact_table(path, "60E1", track_setup(1435, inclination="1:40"))
+    expected = equivalent_conicity(table, [3.0]).klingel.tolist()
+    assert json.loads(from_file)["equivalent_conicity"] == expected
 
 
 def test_an_analysis_with_profiles_says_where_the_contact_came_from(capsys):
@@ -367,59 +364,35 @@ E1 = ["--wheel", "EN15302-A", "--rail", "EN15302-rail-A", "--gauge", "1435", "--
       "1360", "--inclination", "1:20"]  # fmt: skip
 
 
-def e1_turned_into_one_smaller_wheel(radius_difference_mm):
-    """EN 15302 case E1's reference delta_r, with one wheel's rolling radius smaller by
-    `radius_difference_mm` (positive: the right one): for the level wheelset each wheel's
-    contact point does not depend on its radius, so its rolling radius, and delta_r =
-    r_left - r_right, moves by that much exactly. Returns (shift grid, delta_r); the
-    conicity by Annex B of it is the reference for that set-up (as Annex E5-E8's, whose
-    results are not in the data, with one wheel of 918 mm)."""
-    y, delta_r, _ = en15302_reference("E1")
-    return y, delta_r + radius_difference_mm
-
-
 @pytest.mark.parametrize(
-    "radii, difference",
-    [(["--rolling-radius-right", "459"], 1.0),
-     (["--rolling-radius", "459", "--rolling-radius-right", "460"], -1.0)],
+    "radii, left_mm, right_mm",
+    [(["--rolling-radius-right", "459"], 460.0, 459.0),
+     (["--rolling-radius", "459", "--rolling-radius-right", "460"], 459.0, 460.0)],
 )  # fmt: skip
-def test_one_wheel_of_918_mm_moves_the_oscillation_off_centre(capsys, tmp_path, radii, difference):
-    """E1 with one wheel 1 mm smaller in radius: the equivalent conicity about the
-    oscillation's own centre within the EN 15302 tolerance of the reference delta_r's, at
-    every reference amplitude whose oscillation that delta_r still holds (1 to 5.4 mm:
-    its centre lies 2.6 mm off), and the centre and the equilibrium shift where that
-    delta_r puts them (within 0.1 mm: the reference and our delta_r differ by up to 0.15
-    mm on this conformal tread); on the side of the smaller wheel."""
-    y, delta_r = e1_turned_into_one_smaller_wheel(difference)
-    reachable = conicity_of_delta_r(y, delta_r)  # every 0.1 mm its delta_r holds
-    reference_amplitudes = np.loadtxt(DATA / "en15302" / "en15302_E1_conicity.dat")[:, 0]
-    amplitudes = reference_amplitudes[reference_amplitudes <= reachable.amplitude_mm[-1] + 1e-9]
-    assert amplitudes.min() == 1.0 and amplitudes.max() == pytest.approx(5.4)
-    expected = conicity_of_delta_r(y, delta_r, amplitudes)
-    argv = ["conicity", *E1, *radii, "--amplitudes", *[f"{a:g}" for a in amplitudes]]
+def test_the_rolling_radii_reach_the_conicity_as_the_librarys(
+    capsys, tmp_path, radii, left_mm, right_mm
+):
+    """--rolling-radius and --rolling-radius-right are the track's radii: the JSON and the
+    text are the library's answer for that set-up (the physics of one wheel of 918 mm is
+    tests/contact/test_contact_unlike_wheels.py's)."""
+    track = track_setup(1435, flange_back_mm=1360, inclination="1:20",
+                        rolling_radius_mm=left_mm, rolling_radius_right_mm=right_mm)  # fmt: skip
+    table = contact_table("EN15302-A", "EN15302-rail-A", track)
+    argv = ["conicity", *E1, *radii, "--amplitudes", "1", "3", "5.4"]
     code, text, _ = run(capsys, *argv, "--json", "--output", str(tmp_path))
     assert code == 0
     data = json.loads(text)
-    ours = np.array(data["equivalent_conicity"])
-    tolerance = np.minimum(0.05, 0.5 * expected.klingel)
-    assert np.all(np.abs(ours - expected.klingel) <= tolerance)
-    assert np.abs(np.array(data["centre_mm"]) - expected.centre_mm).max() < 0.1
-    assert data["equilibrium_shift_mm"] == pytest.approx(expected.equilibrium_mm, abs=0.1)
-    assert -np.sign(difference) * data["equilibrium_shift_mm"] > 2.5  # towards the smaller
-    assert "rolling radii" in data["setup"]
-    code, text, _ = run(capsys, *argv[: -len(amplitudes)], "3", "--output", str(tmp_path))
+    assert data.pop("files") == [str(tmp_path / "conicity.csv"), str(tmp_path / "conicity.png")]
+    assert data == conicity_data(table, equivalent_conicity(table, [1.0, 3.0, 5.4]))
+    code, text, _ = run(capsys, *argv[:-3], "3", "--output", str(tmp_path))
     assert code == 0
-    lines = text.splitlines()
-    assert lines[1].startswith(f"equilibrium shift {data['equilibrium_shift_mm']:.3f} mm")
-    assert lines[2].split()[-2:] == ["centre", "[mm]"]
-    assert float(lines[3].split()[-1]) == pytest.approx(data["centre_mm"][20], abs=5e-4)
+    assert text.startswith(conicity_text(table, equivalent_conicity(table, [3.0])) + "\n")
 
 
-def test_a_symmetric_pair_runs_about_the_centre_and_prints_as_before(capsys, tmp_path):
-    code, text, _ = run(capsys, "conicity", *E1, "--amplitudes", "3", "--json",
-                        "--output", str(tmp_path))  # fmt: skip
-    data = json.loads(text)
-    assert data["equilibrium_shift_mm"] == 0.0 and abs(data["centre_mm"][0]) < 1e-9
+def test_a_symmetric_pair_named_in_full_prints_as_before(capsys, tmp_path):
+    """--wheel-right with the left wheel and both radii at their default is the plain
+    set-up: the same text, no centre column (the physics is
+    tests/contact/test_contact_unlike_wheels.py's)."""
     same = ["--wheel-right", "EN15302-A", "--rolling-radius", "460",
             "--rolling-radius-right", "460"]  # fmt: skip
     _, alike, _ = run(capsys, "conicity", *E1, *same, "--amplitudes", "3",
@@ -428,47 +401,29 @@ def test_a_symmetric_pair_runs_about_the_centre_and_prints_as_before(capsys, tmp
     assert alike == plain and "centre" not in plain and "equilibrium" not in plain
 
 
-def test_each_wheel_reads_its_own_profile_on_its_rail(capsys, tmp_path):
-    """--wheel A --wheel-right I (EN 15302 E9's kind of pair): the level wheelset lowers
-    each wheel onto its rail alone, so the left columns are case E1's table's and the
-    right ones case E4's (each checked against the standard in test_contact_en15302.py),
-    and delta_r = r_left - r_right of the two."""
+def test_wheel_right_gives_the_librarys_table_of_the_pair(capsys, tmp_path):
+    """contact --wheel A --wheel-right I prints the library's table of the pair (what each
+    wheel reads is tests/contact/test_contact_unlike_wheels.py's)."""
     code, text, _ = run(capsys, "contact", *E1, "--wheel-right", "EN15302-I", "--json",
                         "--output", str(tmp_path))  # fmt: skip
     assert code == 0
     data = json.loads(text)
-    assert "EN15302-A (left) / EN15302-I (right)" in data["setup"]
+    data.pop("files")
     track = track_setup(1435, flange_back_mm=1360, inclination="1:20")
-    left = contact_table("EN15302-A", "EN15302-rail-A", track)
-    right = contact_table("EN15302-I", "EN15302-rail-A", track)
-    y = np.array(data["rail_level_shift_mm"])
-    pairs = (("rolling_radius_left_mm", left), ("rolling_radius_right_mm", right),
-             ("contact_angle_left_rad", left), ("contact_y_right_mm", right))  # fmt: skip
-    for key, table in pairs:
-        inside = (y >= table.range_mm[0] - 1e-9) & (y <= table.range_mm[1] + 1e-9)
-        assert inside.sum() > 250  # all but the rows beyond the other wheel's flange
-        rows = np.searchsorted(table.shift_mm, y[inside] - 1e-9)
-        assert np.abs(np.array(data[key])[inside] - table[key][rows]).max() < 1e-9, key
-    radii = np.subtract(data["rolling_radius_left_mm"], data["rolling_radius_right_mm"])
-    assert np.allclose(radii, data["delta_r_mm"])
-    centred = int(np.argmin(np.abs(y)))
-    assert data["delta_r_mm"][centred] != 0.0 and data["equilibrium_shift_mm"] != 0.0
+    table = contact_table(("EN15302-A", "EN15302-I"), "EN15302-rail-A", track)
+    assert data == json.loads(json.dumps(table_data(table)))
 
 
-def test_one_rolling_radius_for_both_wheels_moves_r0_and_keeps_the_conicity(capsys):
-    """--rolling-radius 457.5 (ICF's 915 mm wheels): both wheels' radii move by 2.5 mm, so
-    delta_r and the conicity stay and r0 falls by 2.5 mm, and the origin says so."""
+def test_one_rolling_radius_for_both_wheels_is_the_librarys_contact(capsys):
+    """--rolling-radius 457.5 is both wheels' radius: the contact an analysis reports is
+    the library's for that track (r0 and the conicity are
+    tests/contact/test_contact_unlike_wheels.py's)."""
     argv = ["modes", "--model", "wheelset_knife_edge", "--speed", "36", *PAIR, "--json"]
-    _, plain, _ = run(capsys, *argv)
     code, small, _ = run(capsys, *argv, "--rolling-radius", "457.5")
     assert code == 0
-    plain, small = json.loads(plain)["contact"], json.loads(small)["contact"]
-    assert small["values"]["conicity"] == pytest.approx(plain["values"]["conicity"], abs=1e-9)
-    assert small["values"]["rolling_radius"] == pytest.approx(
-        plain["values"]["rolling_radius"] - 2.5e-3, abs=1e-9
-    )
-    assert small["origin"].endswith("rolling radius 457.5 mm")
-    assert small["equilibrium_shift_mm"] == 0
+    track = track_setup(1435, inclination="1:40", rolling_radius_mm=457.5)
+    contact = linear_contact(contact_table("S1002", "60E1", track))
+    assert json.loads(small)["contact"] == json.loads(json.dumps(contact.as_dict()))
 
 
 def test_a_linear_analysis_runs_about_the_equilibrium_of_unlike_wheels(capsys):
