@@ -37,6 +37,7 @@ import pytest  # noqa: E402
 import railsym  # noqa: E402
 from railsym.contact import contact_table, track_setup  # noqa: E402
 from railsym.curving.curve import SteadyCurve  # noqa: E402
+from railsym.curving.steady import CONTACT_SMOOTHING_MM  # noqa: E402
 from railsym.hunting.continuation import Settings, follow  # noqa: E402
 from railsym.hunting.hopf import hopf_point  # noqa: E402
 from railsym.linear.stability import critical_speed  # noqa: E402
@@ -332,6 +333,34 @@ def embedded_data(html):
 @pytest.fixture(scope="session")
 def ride_coach():
     return vehicle("icf37")
+
+
+# -- shared by curving/test_curving.py and its command line's tests in cli/
+
+
+#: `railsym curving`'s contact on the broad gauge's profiles (S1002/60E1 at 1676 mm, flange
+#: back 1600 mm; its default law, friction and smoothing).
+CURVING_COACH_CONTACT = Contact(
+    profiles=Profiles("S1002", "60E1", "indian-broad", flange_back_mm=1600.0),
+    creep="shen-hedrick-elkins",
+    friction=0.4,
+    surface=None,
+    smoothing=CONTACT_SMOOTHING_MM * 1e-3,
+)
+
+
+#: A 600 m curve with 100 mm of cant (base 1750 mm) at 80 km/h: a cant deficiency.
+CURVING_COACH_CURVE = SteadyCurve(600.0, 100.0, 80 * KMH, "left", 1750.0)
+
+
+@pytest.fixture(scope="session")
+def coach_on_a_curve():
+    """icf37's steady curving on CURVING_COACH_CURVE, as `railsym curving` solves it."""
+    from railsym.curving.results import curving_result
+    from railsym.curving.steady import steady_curving
+
+    nonlinear = CURVING_COACH_CONTACT.on(railsym.load("icf37"))
+    return curving_result(steady_curving(nonlinear, CURVING_COACH_CURVE))
 
 
 # -- shared by studies/test_curving_sensitivity.py and its command line's tests in cli/

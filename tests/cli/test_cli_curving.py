@@ -25,26 +25,21 @@ def run(capsys, *argv):
     return code, out, err
 
 
-def test_a_curve_on_profiles_gives_the_wheel_forces_and_the_criteria(capsys, tmp_path):
+def test_a_curve_on_profiles_prints_the_librarys_wheel_forces_and_criteria(
+    capsys, tmp_path, coach_on_a_curve
+):
+    """The profile options reach the contact and the curve options the curve: the JSON is
+    the library's curving of the same inputs (its physics is tests/curving/test_curving.py's),
+    with every wheel's fields and a verdict a criterion, and the JSON and CSV are written."""
     code, out, err = run(capsys, "--model", "icf37", *PROFILES, "--radius", "600", "--cant",
                          "100", "--speed", "80", "--json", "--output", str(tmp_path))  # fmt: skip
     assert code == 0, err
-    answer = json.loads(out)
-    (curve,) = answer["curves"]
-    assert curve["converged"] and curve["method"] == "nonlinear"
+    (curve,) = json.loads(out)["curves"]
+    assert curve == json.loads(json.dumps(coach_on_a_curve.as_dict()))
     assert curve["curve"]["cant_base_mm"] == 1750.0
-    lead = curve["wheelsets"][0]
-    assert lead["name"] == "front_leading_wheelset"
-    assert lead["lateral_shift_mm"] > 0 and lead["angle_of_attack_mrad"] > 0
     for side in ("outer", "inner"):
-        wheel = lead["wheels"][side]
-        assert set(wheel) >= {"Y_kN", "Q_kN", "Y_over_Q", "T_gamma_N", "contact_angle_rad",
-                              "flange_contact"}  # fmt: skip
-        assert wheel["Y_over_Q"] == pytest.approx(wheel["Y_kN"] / wheel["Q_kN"])
-    # the outer wheel carries more than the inner at a cant deficiency
-    assert lead["wheels"]["outer"]["Q_kN"] > lead["wheels"]["inner"]["Q_kN"]
-    names = {c["criterion"] for c in curve["assessment"]}
-    assert names == {"Y_qst", "Q_qst", "sum_Y_qst", "Y/Q", "Y/Q_Nadal"}
+        assert set(curve["wheelsets"][0]["wheels"][side]) >= {"Y_kN", "Q_kN", "Y_over_Q",
+            "T_gamma_N", "contact_angle_rad", "flange_contact"}  # fmt: skip
     assert all(c["verdict"] in ("pass", "fail") for c in curve["assessment"])
     assert (tmp_path / "curving.json").exists() and (tmp_path / "curving.csv").exists()
 

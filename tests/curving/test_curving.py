@@ -194,6 +194,26 @@ def test_the_leading_axles_steer_outwards_and_the_track_takes_the_unbalanced_for
     assert lead.lateral_shift_mm > 0 and lead.angle_of_attack_mrad > 0
 
 
+def test_a_curve_on_profiles_loads_the_outer_wheel_and_judges_the_five_criteria(
+    coach_on_a_curve,
+):
+    """icf37 on S1002/60E1 at 1676 mm, 600 m with 100 mm of cant at 80 km/h (the curve of
+    `railsym curving`'s test in cli/): an equilibrium in which the leading axle runs
+    outside with positive attack, the outer wheel carrying more than the inner at the
+    cant deficiency, Y/Q each wheel's Y over its Q, and EN 14363's and Nadal's criteria."""
+    result = coach_on_a_curve
+    assert result.converged and result.solution.method == "nonlinear"
+    assert result.solution.curve.cant_deficiency_mm > 0
+    lead = result.axles[0]
+    assert lead.name == "front_leading_wheelset"
+    assert lead.lateral_shift_mm > 0 and lead.angle_of_attack_mrad > 0
+    outer, inner = lead.wheels["outer"], lead.wheels["inner"]
+    for wheel in (outer, inner):
+        assert wheel.y_over_q == pytest.approx(wheel.lateral_force_kn / wheel.vertical_force_kn)
+    assert outer.vertical_force_kn > inner.vertical_force_kn
+    assert {c.name for c in result.criteria} == {"Y_qst", "Q_qst", "sum_Y_qst", "Y/Q", "Y/Q_Nadal"}
+
+
 def test_a_straight_curve_is_straight_track(coach, s1002_broad):
     """Curvature and cant 0: the curve inputs change nothing (to rounding)."""
     nonlinear = NonlinearVehicle(coach, table=s1002_broad, contact_smoothing=1e-4)
