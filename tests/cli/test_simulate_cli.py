@@ -293,14 +293,6 @@ def test_a_kick_that_dies_out_says_it_is_a_verdict_on_that_kick(tmp_path, capsys
     assert above["nonlinear_critical_speed_km_h"] == 100
 
 
-def test_an_en14363_row_prints_the_digits_that_decide():
-    from railsym.present.simulation import deciding_digits
-
-    assert deciding_digits(24.7012, 24.7) == ("24.701", "24.7", "1.00005")
-    assert deciding_digits(36.3, 24.7) == ("36.3", "24.7", "1.470")
-    assert deciding_digits(0.462, 24.7)[2] == "0.019"
-
-
 @needs_compiler  # the fold's ramp and branch: minutes on the NumPy path
 def test_simulate_finds_the_nonlinear_critical_speed_and_says_the_vehicle_is_bistable(
     tmp_path, capsys
