@@ -335,6 +335,42 @@ def ride_coach():
     return vehicle("icf37")
 
 
+# -- shared by nonlinear/test_en14363.py and its command line's tests in cli/
+
+
+#: The EN 14363 runs' coach as `railsym simulate --params icf_gs_loaded_calibrated` takes it
+#: on S1002/60E1 at 1676 mm, flange back 1600 mm (Shen-Hedrick-Elkins at mu = 0.4).
+EN14363_OPTIONS = ["--model", "icf37", "--params", PAPER_FIT, "--wheel", "S1002", "--rail",
+                   "60E1", "--gauge", "indian-broad", "--flange-back", "1600"]  # fmt: skip
+
+
+#: A 5 mm kick for 4 s at 200 km/h (well below the linear critical speed, 314.1 km/h on
+#: these profiles, README) and at 450 km/h (onto a hunting limit cycle of about 6.4 mm).
+EN14363_KICK_M, EN14363_DURATION_S, EN14363_KMH = 5e-3, 4.0, (200.0, 450.0)
+
+
+@pytest.fixture(scope="session")
+def en14363_coach():
+    setup = track_setup("indian-broad", flange_back_mm=1600, inclination="1:40",
+                        rolling_radius_mm=457.5)  # fmt: skip
+    table = contact_table("S1002", "60E1", setup)
+    return NonlinearVehicle(vehicle("icf37", PAPER_FIT), table=table,
+                            creep="shen-hedrick-elkins", friction=0.4)  # fmt: skip
+
+
+@pytest.fixture(scope="session")
+def en14363_runs(en14363_coach):
+    """{km/h: the run} at EN14363_KMH."""
+    from railsym.nonlinear.simulate import simulate
+
+    return {
+        kmh: simulate(
+            en14363_coach, speed=kmh * KMH, duration=EN14363_DURATION_S, kick=EN14363_KICK_M
+        )  # fmt: skip
+        for kmh in EN14363_KMH
+    }
+
+
 # -- shared by curving/test_curving.py and its command line's tests in cli/
 
 

@@ -4,36 +4,47 @@ options, exit codes, messages and the files it writes."""
 import json
 
 import pytest
-from conftest import needs_compiler, run
+from conftest import (
+    EN14363_DURATION_S,
+    EN14363_KICK_M,
+    EN14363_KMH,
+    EN14363_OPTIONS,
+    needs_compiler,
+    run,
+)
+
+from railsym.nonlinear.assessment import assess
 
 PROFILE_OPTIONS = ["--wheel", "S1002", "--rail", "60E1", "--gauge", "indian-broad",
                    "--flange-back", "1600"]  # fmt: skip
 
 
 @needs_compiler
-def test_simulate_reports_the_assessment_per_speed(tmp_path, capsys):
-    """--json: per run its en14363 block (keys with units); printed: one line per speed;
-    each speed's files in its own folder."""
+def test_simulate_reports_the_assessment_per_speed(tmp_path, capsys, en14363_runs):
+    """--json: per run its en14363 block, the library's assessment of the same run (its
+    verdicts are tests/nonlinear/test_en14363.py's: passes at 200 km/h, fails at 450);
+    printed: one line per speed; each speed's files in its own folder."""
     out = tmp_path / "out"
-    argv = ["simulate", "--model", "icf37", "--duration", "4", "--kick", "5mm",
-            *PROFILE_OPTIONS, "--no-plots", "--quiet", "--output", str(out)]  # fmt: skip
-    code, text, err = run(capsys, *argv, "--speed", "200", "450", "--json")
+    argv = ["simulate", *EN14363_OPTIONS, "--duration", f"{EN14363_DURATION_S:g}", "--kick",
+            f"{EN14363_KICK_M * 1e3:g}mm", "--no-plots", "--quiet", "--output", str(out),
+            "--speed", *(f"{v:g}" for v in EN14363_KMH)]  # fmt: skip
+    code, text, err = run(capsys, *argv, "--json")
     assert code == 0, err
     runs = json.loads(text)["runs"]
-    assert [r["speed_km_h"][0] for r in runs] == [200.0, 450.0]
-    assert [r["en14363"]["passes"] for r in runs] == [True, False]
+    assert [r["speed_km_h"][0] for r in runs] == list(EN14363_KMH)
+    for kmh, summary in zip(EN14363_KMH, runs, strict=True):
+        assert summary["en14363"] == json.loads(json.dumps(assess(en14363_runs[kmh]).as_dict()))
+        assert json.loads((out / f"{kmh:g}_km_h" / "summary.json").read_text()) == summary
     wheelset = runs[1]["en14363"]["wheelsets"][1]
     assert {"sum_Y_rms_max_kN", "limit_kN", "ratio", "passes", "static_wheel_load_kN"} <= set(
         wheelset
     )
-    assert wheelset["ratio"] == pytest.approx(wheelset["sum_Y_rms_max_kN"] / wheelset["limit_kN"])
     frame = runs[1]["en14363"]["bogie_frames"][0]
     assert {"acceleration_rms_max_m_s2", "limit_m_s2", "bogie_mass_t"} <= set(frame)
-    for kmh, summary in zip(("200", "450"), runs, strict=True):
-        assert json.loads((out / f"{kmh}_km_h" / "summary.json").read_text()) == summary
-    code, text, _ = run(capsys, *argv, "--speed", "200", "450")
+    code, text, _ = run(capsys, *argv)
     rows = [line.split() for line in text.splitlines() if line.split()[:1] in (["200"], ["450"])]
-    assert [row[-1] for row in rows] == ["passes", "FAILS"]
+    verdicts = ["passes" if r["en14363"]["passes"] else "FAILS" for r in runs]
+    assert [row[-1] for row in rows] == verdicts
 
 
 @needs_compiler

@@ -6,9 +6,8 @@ report of it."""
 
 import numpy as np
 import pytest
-from conftest import PAPER_FIT, needs_compiler, vehicle
+from conftest import needs_compiler, vehicle
 
-from railsym.contact import contact_table, track_setup
 from railsym.errors import InputError, ParameterError
 from railsym.nonlinear.assessment import (
     FILTER_ORDER,
@@ -29,12 +28,6 @@ from railsym.nonlinear.system import NonlinearVehicle
 from railsym.units import KMH
 
 RATE_HZ = 200.0
-#: The hunting case of the brief: S1002 on 60E1 at 1676 mm gauge, flange-back 1600 mm,
-#: Shen-Hedrick-Elkins at mu = 0.4, a 5 mm kick; 450 km/h runs onto a limit cycle of
-#: about 6.4 mm (the continuation's branch), 200 km/h lies well below the linear critical
-#: speed (314.1 km/h on these profiles, README).
-KICK_M = 5e-3
-HUNTING_KMH, QUIET_KMH = 450.0, 200.0
 
 
 def test_the_limits_are_the_formulas_worked_by_hand():
@@ -134,27 +127,16 @@ def test_a_run_shorter_than_one_window_is_refused():
         sliding_rms(np.ones_like(t), 20.0 * t)
 
 
-@pytest.fixture(scope="module")
-def broad_gauge():
-    setup = track_setup("indian-broad", flange_back_mm=1600, inclination="1:40",
-                        rolling_radius_mm=457.5)  # fmt: skip
-    table = contact_table("S1002", "60E1", setup)
-    return NonlinearVehicle(vehicle("icf37", PAPER_FIT), table=table,
-                            creep="shen-hedrick-elkins", friction=0.4)  # fmt: skip
-
-
-@pytest.fixture(scope="module")
-def hunting(broad_gauge):
-    return simulate(broad_gauge, speed=HUNTING_KMH * KMH, duration=4.0, kick=KICK_M)
-
-
 @needs_compiler
-def test_the_coach_passes_below_its_critical_speed_and_fails_when_hunting(broad_gauge, hunting):
-    """At 200 km/h the kick dies away: every criterion passes. At 450 km/h the front
-    bogie's wheelsets hunt on a 6.4 mm limit cycle: its sum Y and its frame's acceleration
-    exceed their limits, the rear bogie (hardly moving) stays within them, and f0 is the
-    cycle's frequency (its zero crossings) to the periodogram's resolution."""
-    quiet = assess(simulate(broad_gauge, speed=QUIET_KMH * KMH, duration=3.0, kick=KICK_M))
+def test_the_coach_passes_below_its_critical_speed_and_fails_when_hunting(
+    en14363_coach, en14363_runs
+):
+    """The hunting case of the brief (conftest's en14363_runs: S1002 on 60E1 at 1676 mm,
+    a 5 mm kick, 4 s). At 200 km/h the kick dies away: every criterion passes. At 450
+    km/h the front bogie's wheelsets hunt on a 6.4 mm limit cycle: its sum Y and its
+    frame's acceleration exceed their limits, the rear bogie (hardly moving) stays within
+    them, and f0 is the cycle's frequency (its zero crossings) to the periodogram's resolution."""
+    quiet, hunting = assess(en14363_runs[200.0]), en14363_runs[450.0]
     assert quiet.passes
     assert all(c.ratio < 0.2 for c in (*quiet.wheelsets, *quiet.bogie_frames))
     found = assess(hunting)
@@ -164,7 +146,7 @@ def test_the_coach_passes_below_its_critical_speed_and_fails_when_hunting(broad_
     assert not by_name["front_bogie_frame"].passes
     for name in ("rear_leading_wheelset", "rear_trailing_wheelset", "rear_bogie_frame"):
         assert by_name[name].ratio < 0.05
-    q = hunting.states[:, list(broad_gauge.coordinates).index("front_leading_wheelset.y")]
+    q = hunting.states[:, list(en14363_coach.coordinates).index("front_leading_wheelset.y")]
     last = hunting.time >= 2.0
     rising = np.flatnonzero((q[last][:-1] < 0) & (q[last][1:] >= 0))
     cycle_hz = (len(rising) - 1) / np.ptp(hunting.time[last][rising])
@@ -172,12 +154,22 @@ def test_the_coach_passes_below_its_critical_speed_and_fails_when_hunting(broad_
 
 
 @needs_compiler
-def test_on_a_ramp_each_window_has_the_speed_of_its_middle(broad_gauge):
+def test_the_default_coach_too_passes_at_200_km_h_and_fails_at_450(en14363_coach):
+    """icf37's default set on the same track and kick: the same verdicts (as `railsym
+    simulate` without --params gives them)."""
+    coach = NonlinearVehicle(vehicle("icf37"), table=en14363_coach.table,
+                             creep="shen-hedrick-elkins", friction=0.4)  # fmt: skip
+    found = [assess(simulate(coach, speed=v * KMH, duration=4.0, kick=5e-3)) for v in (200, 450)]
+    assert [a.passes for a in found] == [True, False]
+
+
+@needs_compiler
+def test_on_a_ramp_each_window_has_the_speed_of_its_middle(en14363_coach):
     """V(s) = sqrt(V0^2 + 2 a s) for uniform acceleration a: each window's speed is that
     at its middle, so the distance on a ramp is the profile's, not speed x time (to the
     linear interpolation between samples 5 ms apart)."""
     start, end, duration = 200 * KMH, 300 * KMH, 3.0
-    ramp = simulate(broad_gauge, speed=start, end_speed=end, duration=duration, kick=1e-3)
+    ramp = simulate(en14363_coach, speed=start, end_speed=end, duration=duration, kick=1e-3)
     found = assess(ramp)
     middle = found.window_start_m + WINDOW_M / 2
     expected = np.sqrt(start**2 + 2 * (end - start) / duration * middle) / KMH
