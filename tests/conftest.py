@@ -415,6 +415,22 @@ SENSITIVITY_CONTACT = Contact(
 )
 
 
+@pytest.fixture(scope="session")
+def sensitivity_on_a_jump():
+    """icf37's curving sensitivity on SENSITIVITY_CURVE on the unsmoothed table (as
+    `railsym sensitivity --contact-smoothing 0` takes it)."""
+    from railsym.studies.curving_sensitivity import curving_sensitivity
+
+    rough = Contact(
+        profiles=SENSITIVITY_CONTACT.profiles,
+        creep=SENSITIVITY_CONTACT.creep,
+        friction=SENSITIVITY_CONTACT.friction,
+        surface=None,
+        smoothing=0.0,
+    )
+    return curving_sensitivity(rough.on(railsym.load("icf37")), SENSITIVITY_CURVE)
+
+
 # -- shared by studies/test_nonlinear_study.py and its command line's tests in cli/
 
 

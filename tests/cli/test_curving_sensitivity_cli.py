@@ -10,30 +10,19 @@ import pytest
 from conftest import SENSITIVITY_CONTACT, SENSITIVITY_CURVE
 
 from railsym.cli import main
-from railsym.nonlinear.system import Contact
 from railsym.studies.curving_sensitivity import curving_sensitivity
 from railsym.vehicle.vehicle import load as load_vehicle
 
 
-def test_an_equilibrium_on_a_contact_point_jump_has_no_elasticities(capsys, tmp_path):
-    """On the unsmoothed table the leading wheels of the 600 m curve sit between the
-    flange root's and the tread's contact points (tan gamma 0.30 to 0.13 within one
-    0.05 mm cell): two-point contact, where the objectives kink."""
-    rough = Contact(
-        profiles=SENSITIVITY_CONTACT.profiles,
-        creep=SENSITIVITY_CONTACT.creep,
-        friction=0.4,
-        surface=None,
-        smoothing=0.0,
-    )
-    found = curving_sensitivity(rough.on(load_vehicle("icf37")), SENSITIVITY_CURVE)
-    for answer in found.objectives.values():
-        assert "front_leading_wheelset.right_contact sits on a contact-point jump" in answer.why
-        assert all(r.elasticity is None for r in answer.rows)
+def test_an_equilibrium_on_a_contact_point_jump_is_refused(capsys, tmp_path,
+                                                           sensitivity_on_a_jump):  # fmt: skip
+    """--contact-smoothing 0 reaches the table: exit 1 with the library's reason (its
+    physics is tests/studies/test_curving_sensitivity.py's), nothing written."""
     out_dir = tmp_path / "out"
     code, _, err = sensitivity_cli(capsys, *CLI_CURVE, "--contact-smoothing", "0", "--output",
                                    str(out_dir))  # fmt: skip
-    assert code == 1 and "is not differentiable here" in err and "contact-point jump" in err
+    assert code == 1 and "is not differentiable here" in err
+    assert any(a.why and a.why in err for a in sensitivity_on_a_jump.objectives.values())
     assert not out_dir.exists()
 
 

@@ -204,6 +204,15 @@ def test_what_is_not_differentiated_says_why():
     assert found.seconds < 1.0
 
 
+def test_an_equilibrium_on_a_contact_point_jump_has_no_elasticities(sensitivity_on_a_jump):
+    """On the unsmoothed table the leading wheels of the 600 m curve sit between the
+    flange root's and the tread's contact points (tan gamma 0.30 to 0.13 within one
+    0.05 mm cell): two-point contact, where the objectives kink."""
+    for answer in sensitivity_on_a_jump.objectives.values():
+        assert "front_leading_wheelset.right_contact sits on a contact-point jump" in answer.why
+        assert all(r.elasticity is None for r in answer.rows)
+
+
 def test_a_tie_with_different_gradients_is_a_kink_and_a_kinked_state_no_answer():
     derivatives = SimpleNamespace(names=("a", "b"), values=np.array([2.0, 3.0]), units=("1", "1"),
                                   refused={}, kinks=())  # fmt: skip
