@@ -371,6 +371,50 @@ def en14363_runs(en14363_coach):
     }
 
 
+# -- shared by studies/test_calibration.py and its command line's tests in cli/
+
+
+@pytest.fixture(scope="session")
+def small_calibration(tmp_path_factory):
+    """(its file, the library's fit): the restrained wheelset's lateral restraint fitted
+    to the lateral frequency at 100 km/h and the critical speed of 3e6 N/m, from the
+    textbook set, as `railsym calibrate --calibration FILE` reads it."""
+    from railsym.studies import calibration
+
+    truth = railsym.load("wheelset_restrained").with_values({"restraint_lateral_stiffness": 3.0e6})
+    targets = [calibration.Target("frequency", 1.0, 100.0, "wheelset.y"),
+               calibration.Target("critical_speed", 100.0)]  # fmt: skip
+    lateral, critical = (r.reached for r in calibration.evaluate(truth, targets))
+    spec = tmp_path_factory.mktemp("calibration") / "small.toml"
+    spec.write_text(f"""[calibration]
+name = "small"
+model = "wheelset_restrained"
+base = "wheelset_restrained_textbook"
+output = "small_fitted"
+
+[[target]]
+kind = "frequency"
+label = "lateral at 100 km/h"
+coordinate = "wheelset.y"
+speed_km_h = 100.0
+value = {lateral!r}
+
+[[target]]
+kind = "critical_speed"
+label = "critical speed"
+value = {critical!r}
+
+[[free]]
+parameter = "restraint_lateral_stiffness"
+low = 1e6
+high = 1e7
+reason = "test"
+""")
+    cal = calibration.for_model(str(spec), "wheelset_restrained")
+    base = railsym.load("wheelset_restrained", params=cal.base)
+    return spec, calibration.calibrate(base, cal)
+
+
 # -- shared by curving/test_curving.py and its command line's tests in cli/
 
 

@@ -6,72 +6,24 @@ import json
 import pytest
 from conftest import load
 
-import railsym
 from railsym.cli import main
-from railsym.studies import calibration
 
 
-def test_calibrate_command_on_a_small_model(tmp_path, capsys):
-    """`railsym calibrate` fits a restrained wheelset to figures of a known set and writes
-    a parameter set that loads back with those values."""
-    model = load("wheelset_restrained")
-    truth = railsym.load("wheelset_restrained").with_values({"restraint_lateral_stiffness": 3.0e6})
-    lateral, critical = (
-        r.reached
-        for r in calibration.evaluate(
-            truth,
-            [
-                calibration.Target("frequency", 1.0, 100.0, "wheelset.y"),
-                calibration.Target("critical_speed", 100.0),
-            ],
-        )
-    )
-    spec = tmp_path / "small.toml"
-    spec.write_text(f"""[calibration]
-name = "small"
-model = "wheelset_restrained"
-base = "wheelset_restrained_textbook"
-output = "small_fitted"
-
-[[target]]
-kind = "frequency"
-label = "lateral at 100 km/h"
-coordinate = "wheelset.y"
-speed_km_h = 100.0
-value = {lateral!r}
-
-[[target]]
-kind = "critical_speed"
-label = "critical speed"
-value = {critical!r}
-
-[[free]]
-parameter = "restraint_lateral_stiffness"
-low = 1e6
-high = 1e7
-reason = "test"
-""")
+def test_calibrate_command_on_a_small_model(tmp_path, capsys, small_calibration):
+    """`railsym calibrate --calibration FILE` writes the library's fit of that file (its
+    recovery of the known value is tests/studies/test_calibration.py's) as a parameter set
+    that loads back with the fitted value."""
+    spec, result = small_calibration
     out = tmp_path / "out"
-    assert (
-        main(
-            [
-                "--quiet",
-                "calibrate",
-                "--model",
-                "wheelset_restrained",
-                "--calibration",
-                str(spec),
-                "--output",
-                str(out),
-                "--json",
-            ]
-        )
-        == 0
-    )
+    argv = ["--quiet", "calibrate", "--model", "wheelset_restrained", "--calibration",
+            str(spec), "--output", str(out), "--json"]  # fmt: skip
+    assert main(argv) == 0
     record = json.loads(capsys.readouterr().out)
-    assert record["all_met"] and record["file"] == str(out / "small_fitted.toml")
-    written = model.parameters(str(out / "small_fitted.toml"))
-    assert written["restraint_lateral_stiffness"] == pytest.approx(3.0e6, rel=0.01)
+    assert record["all_met"] == result.all_met
+    assert record["file"] == str(out / "small_fitted.toml")
+    written = load("wheelset_restrained").parameters(str(out / "small_fitted.toml"))
+    (fitted,) = (v for _, v, _, _ in result.fitted.values())
+    assert written["restraint_lateral_stiffness"] == pytest.approx(fitted, rel=1e-12)
     assert written.values["restraint_lateral_stiffness"].basis == "fitted"
 
 

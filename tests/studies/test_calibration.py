@@ -66,6 +66,15 @@ def test_exact_jacobian_equals_central_differences():
         assert np.allclose(a, b, atol=1e-4 * np.abs(numeric).max()), ICF_TARGETS[row].label
 
 
+def test_a_small_model_fitted_to_figures_of_a_known_set_recovers_it(small_calibration):
+    """The restrained wheelset fitted, from the textbook set, to the lateral frequency and
+    critical speed of its 3e6 N/m lateral restraint: it meets both and finds 3e6 to 1 %."""
+    _, result = small_calibration
+    assert result.all_met
+    (fitted,) = (v for _, v, _, _ in result.fitted.values())
+    assert fitted == pytest.approx(3.0e6, rel=0.01)
+
+
 def test_a_met_one_sided_target_has_no_residual():
     coach = vehicle("icf37")
     target = Target("stable_up_to", 100.0, label="stable to 100", hunting="secondary")
