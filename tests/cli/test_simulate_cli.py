@@ -6,7 +6,15 @@ import os
 
 import conftest
 import pytest
-from conftest import interrupt_after, interruptible, needs_compiler, run
+from conftest import (
+    BISTABLE_DURATION_S,
+    BISTABLE_KICK_M,
+    BISTABLE_KMH,
+    interrupt_after,
+    interruptible,
+    needs_compiler,
+    run,
+)
 
 from railsym.cli.options import MAX_RUNS as MAX_KICK_RUNS
 
@@ -295,18 +303,23 @@ def test_a_kick_that_dies_out_says_it_is_a_verdict_on_that_kick(tmp_path, capsys
 
 @needs_compiler  # the fold's ramp and branch: minutes on the NumPy path
 def test_simulate_finds_the_nonlinear_critical_speed_and_says_the_vehicle_is_bistable(
-    tmp_path, capsys
+    tmp_path, capsys, restrained_bistable
 ):
-    """The restrained wheelset on S1002/60E1: its fold (about 160 km/h) lies below 165
-    km/h, where a 0.1 mm kick dies out: bistable, and said so; without profiles the option
-    is refused before anything runs."""
+    """--nonlinear-critical-speed: the kick's verdict is the library's on the same run
+    and fold (the fold near 160 km/h and the bistability are
+    tests/hunting/test_critical_speed.py's); without profiles the option is refused
+    before anything runs."""
+    from railsym.nonlinear.envelope import kick_outcome
+
     options = ["simulate", "--model", "wheelset_restrained", "--wheel", "S1002", "--rail",
-               "60E1", "--gauge", "standard", "--creep-law", "linear", "--kick", "0.1mm",
-               "--duration", "3", "--nonlinear-critical-speed", "--json", "--quiet"]  # fmt: skip
-    code, text, _ = run(capsys, *options, "--speed", "165", "--output", str(tmp_path / "a"))
-    kick = json.loads(text)["kick"]
-    assert code == 0 and kick["outcome"] == "died out" and kick["stable_cycle_at_this_speed"]
-    assert 155 < kick["nonlinear_critical_speed_km_h"] < 165 and "bistable" in kick["meaning"]
+               "60E1", "--gauge", "standard", "--creep-law", "linear", "--kick",
+               f"{BISTABLE_KICK_M * 1e3:g}mm", "--duration", f"{BISTABLE_DURATION_S:g}",
+               "--nonlinear-critical-speed", "--json", "--quiet"]  # fmt: skip
+    code, text, _ = run(capsys, *options, "--speed", f"{BISTABLE_KMH:g}", "--output",
+                        str(tmp_path / "a"))  # fmt: skip
+    fold, library_run = restrained_bistable
+    assert code == 0
+    assert json.loads(text)["kick"] == kick_outcome(library_run, nonlinear_critical_speed=fold)
     bare = ["simulate", "--model", "wheelset_restrained", "--creep-law", "linear"]
     code, _, err = run(capsys, *bare, "--nonlinear-critical-speed", "--output", str(tmp_path / "b"))
     assert code == 2 and "needs the profiles" in err and not (tmp_path / "b").exists()

@@ -126,6 +126,20 @@ def test_the_fold_without_a_start_chooses_its_ramp_as_a_study_row_and_says_which
     assert "(0.5 of the Hopf speed, chosen as study --nonlinear chooses it)" in found.text()
 
 
+def test_a_kick_that_dies_out_above_the_fold_leaves_the_wheelset_bistable(
+    restrained_bistable,
+):
+    """The restrained wheelset on S1002/60E1 (the model's 460 mm rolling radius): its fold
+    (about 160 km/h) lies below 165 km/h, where a 0.1 mm kick dies out: bistable, said so."""
+    from railsym.nonlinear.envelope import kick_outcome
+
+    fold, run = restrained_bistable
+    assert 155 < fold / KMH < 165
+    kick = kick_outcome(run, nonlinear_critical_speed=fold)
+    assert kick["outcome"] == "died out" and kick["stable_cycle_at_this_speed"]
+    assert "bistable" in kick["meaning"]
+
+
 def test_the_start_point_takes_the_callers_speed_range():
     """One routine for every method, command, row and report section: the linear critical
     speed over the range given, and the Hopf point beside it; below the Hopf point the
