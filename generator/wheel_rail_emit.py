@@ -189,10 +189,9 @@ def _creep_parts(law):
 def _creep(parts, printer, python):
     """The printed parts of one law on its own (_creep_parts)."""
     law, variables, steps = parts["law"], parts["variables"], parts["steps"]
-    at = (lambda a, k: f"{a}[{k}]") if python else (lambda a, k: f"{a}[{k}]")
-    sources = {str(v): at("creepage", k) for k, v in enumerate(variables[:3])}
+    sources = {str(v): f"creepage[{k}]" for k, v in enumerate(variables[:3])}  # both backends
     sources[str(variables[3])] = "load"
-    sources |= {f"patch_{n}": at("patch", k) for k, n in enumerate(wr.PATCH)}
+    sources |= {f"patch_{n}": f"patch[{k}]" for k, n in enumerate(wr.PATCH)}
     sources["V"] = "speed"
     return dict(
         name=identifier(law.name),
