@@ -104,20 +104,7 @@ def main():
     print("| what | railsym | baseline | baseline / railsym | target |")
     print("|---|---|---|---|---|")
 
-    with tempfile.TemporaryDirectory() as tmp:
-        cold = run([sys.executable, "-m", "generator", "--force", "--out", tmp, "icf37"])
-        script = Path(tmp) / "baseline.py"
-        script.write_text(LAGRANGE_BASELINE.format(root=str(ROOT)))
-        baseline = run([sys.executable, str(script)], timeout=BASELINE_LIMIT_S)
-        row(
-            "make generate, cold (vs sympy.physics.mechanics LagrangesMethod + linearize, "
-            "same energies, no dissipation or creep)",
-            cold,
-            baseline,
-            "<= 10 s",
-        )
-        warm = run([sys.executable, "-m", "generator", "--out", tmp, "icf37"])
-        row("make generate, nothing changed", warm, False, "<= 1 s")
+    _generation()
 
     compiled = railsym.load_model("icf37", backend="c")
     numpy_model = railsym.load_model("icf37", backend="numpy")
@@ -190,6 +177,28 @@ def main():
     _curving()
     _tradeoff()
     _studies(model, params)
+
+
+def _generation():
+    """`make generate` for icf37 from nothing (--force), in a fresh process each."""
+    with tempfile.TemporaryDirectory() as tmp:
+        cold = run([sys.executable, "-m", "generator", "--force", "--out", tmp, "icf37"])
+        script = Path(tmp) / "baseline.py"
+        script.write_text(LAGRANGE_BASELINE.format(root=str(ROOT)))
+        baseline = run([sys.executable, str(script)], timeout=BASELINE_LIMIT_S)
+        row(
+            "make generate icf37, cold, one process per core (icf37 beside wheel_rail; vs "
+            "sympy.physics.mechanics LagrangesMethod + linearize, same energies, no "
+            "dissipation or creep)",
+            cold,
+            baseline,
+            "<= 10 s",
+        )
+        generator = [sys.executable, "-m", "generator", "--force", "--jobs", "1", "--out", tmp]
+        serial = run([*generator, "icf37"])
+        row("  one process per core (vs one process, --jobs 1)", cold, serial, "")
+        warm = run([sys.executable, "-m", "generator", "--out", tmp, "icf37"])
+        row("make generate, nothing changed", warm, False, "<= 1 s")
 
 
 def _critical_speed_rows(model, params, modal):
@@ -955,6 +964,10 @@ if __name__ == "__main__":
         params = model.default_parameters()
         _critical_speed_rows(model, params, _modal(model, params, 80 * KMH))
         _studies(model, params)
+    elif sys.argv[1:] == ["generate"]:
+        print("| what | railsym | baseline | baseline / railsym | target |")
+        print("|---|---|---|---|---|")
+        _generation()
     elif sys.argv[1:] == ["modal"]:
         print("| what | railsym | baseline | baseline / railsym | target |")
         print("|---|---|---|---|---|")

@@ -3,52 +3,40 @@
 from __future__ import annotations
 
 import argparse
+import multiprocessing
+import os
 import sys
-import time
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from . import models, nonlinear_emit, wheel_rail_emit
-from .derive import derive
-from .emit import ROOT, existing_hash, model_hash, render
-from .files import write_atomically
+from . import models, wheel_rail_emit
+from .emit import ROOT
+from .run import timed
 
-#: Every file of one model, its metadata last (written last: see generate()).
-SUFFIXES = (".py", ".c", ".tex", *nonlinear_emit.SUFFIXES, ".json")
-
-
-def generate(name: str, out_dir: Path, force: bool = False) -> str:
-    digest, inputs = model_hash(name)
-    outputs = [out_dir / f"{name}{suffix}" for suffix in SUFFIXES]
-    if not force and existing_hash(out_dir, name) == digest and all(p.exists() for p in outputs):
-        return "unchanged"
-    derivation = derive(models.build(name))
-    files = render(derivation, digest, inputs) | nonlinear_emit.render(derivation, digest, inputs)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    # metadata last: a run interrupted midway leaves the old hash, so the next run redoes it
-    for suffix in SUFFIXES:
-        write_atomically(out_dir / f"{name}{suffix}", files[suffix])
-    return "written"
+#: Most processes `--jobs` may ask for: one per model and one for wheel_rail is all a run
+#: can use, and each process holds its own SymPy cache (up to about 150 MB).
+MAX_JOBS = 32
 
 
-def generate_wheel_rail(out_dir: Path, force: bool = False) -> str:
-    """generated/wheel_rail.{py,c}: the contact forces and creep laws of every model."""
-    name = wheel_rail_emit.NAME
-    digest, inputs = model_hash(name)
-    outputs = [out_dir / f"{name}{suffix}" for suffix in wheel_rail_emit.SUFFIXES]
-    if not force and all(p.exists() for p in outputs) and _written_hash(outputs[0]) == digest:
-        return "unchanged"
-    files = wheel_rail_emit.render(digest, inputs)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    for suffix in reversed(wheel_rail_emit.SUFFIXES):  # the .py, which holds the hash, last
-        write_atomically(out_dir / f"{name}{suffix}", files[suffix])
-    return "written"
+def _jobs(text: str) -> int:
+    try:
+        jobs = int(text)
+    except ValueError:
+        jobs = 0
+    if not 1 <= jobs <= MAX_JOBS:
+        raise argparse.ArgumentTypeError(f"a whole number from 1 to {MAX_JOBS}, not {text!r}")
+    return jobs
 
 
-def _written_hash(path: Path):
-    for line in path.read_text().splitlines()[:4]:
-        if line.startswith("# source hash: "):
-            return line.removeprefix("# source hash: ").strip()
-    return None
+def _pool(jobs):
+    """Worker processes for the models, or None for one process. Forked where the platform
+    forks (the children start with the generator imported); each model's derivation is the
+    same in any process, so the files are the same bytes as in one process."""
+    if jobs <= 1:
+        return None
+    methods = multiprocessing.get_all_start_methods()
+    context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+    return ProcessPoolExecutor(max_workers=jobs, mp_context=context)
 
 
 def main(argv=None) -> int:
@@ -60,6 +48,13 @@ def main(argv=None) -> int:
         "--out", type=Path, default=ROOT / "generated", help="output folder (default: generated/)"
     )
     parser.add_argument("--force", action="store_true", help="regenerate even if unchanged")
+    parser.add_argument(
+        "--jobs",
+        type=_jobs,
+        default=None,
+        help="processes that derive models side by side (default: one per core; 1: all in "
+        "this process)",
+    )
     args = parser.parse_args(argv)
     names = args.models or models.names()
     unknown = [n for n in names if n not in models.names()]
@@ -69,13 +64,22 @@ def main(argv=None) -> int:
             file=sys.stderr,
         )
         return 2
-    start = time.perf_counter()
-    status = generate_wheel_rail(args.out, args.force)
-    print(f"{wheel_rail_emit.NAME}: {status} ({time.perf_counter() - start:.1f} s)")
-    for name in names:
-        start = time.perf_counter()
-        status = generate(name, args.out, args.force)
-        print(f"{name}: {status} ({time.perf_counter() - start:.1f} s)")
+    tasks = [wheel_rail_emit.NAME, *names]
+    jobs = min(args.jobs or os.cpu_count() or 1, len(tasks))
+    pool = _pool(jobs)
+    if pool is None:
+        for name in tasks:
+            status, seconds = timed(name, args.out, args.force)
+            print(f"{name}: {status} ({seconds:.1f} s)")
+        return 0
+    with pool:
+        # the models started before wheel_rail (icf37 alone takes the longest), each
+        # printed in the usual order
+        futures = {name: pool.submit(timed, name, args.out, args.force)
+                   for name in reversed(tasks)}  # fmt: skip
+        for name in tasks:
+            status, seconds = futures[name].result()
+            print(f"{name}: {status} ({seconds:.1f} s)", flush=True)
     return 0
 
 

@@ -12,7 +12,7 @@ import sympy
 from conftest import MODELS, ROOT, needs_compiler, source_copy
 
 import railsym
-from generator.__main__ import SUFFIXES  # every file of a model, the nonlinear part included
+from generator.run import SUFFIXES  # every file of a model, the nonlinear part included
 from railsym.errors import GeneratedCodeError
 from railsym.vehicle.generated import GeneratedModel
 
@@ -44,9 +44,13 @@ def run_generator(out, seed, *args):
 @pytest.mark.slow
 def test_generate_twice_is_byte_identical(tmp_path):
     """Two runs with different hash seeds give the same bytes (canonical CSE order), and
-    they are the committed files. The two runs go side by side: each is one process, and
-    the suite's machine has two cores."""
-    runs = [start_generator(tmp_path / f"seed{seed}", seed, "--force") for seed in (1, 2)]
+    they are the committed files; one derives every model in its own process, the other
+    in one process per core (the default), so the worker processes change no byte. The
+    two runs go side by side."""
+    runs = [
+        start_generator(tmp_path / f"seed{seed}", seed, "--force", *jobs)
+        for seed, jobs in ((1, ["--jobs", "1"]), (2, []))
+    ]
     for run in runs:
         finished(run)
     files = [f"{name}{suffix}" for name in MODELS for suffix in SUFFIXES]
