@@ -573,11 +573,14 @@ RAMPS = {
 
 
 #: The fold rows' ramp (5 km/h per s from `ramp_from` after `kick`) and their baseline, the
-#: slow ramp (`slow`: from, to [km/h], rate [km/h per s]); each kick hunts at its START.
+#: slow ramp (`slow`: from, to [km/h], rate [km/h per s]) that stops within 0.5 km/h of the
+#: fold; each kick hunts at its START (a 5 mm kick dies out on icf37 at 300 km/h).
 FOLDS = {
-    "restrained wheelset": dict(ramp_from=250, kick=3e-3, slow=(200, 150, 0.25)),
-    "icf37": dict(ramp_from=450, kick=5e-3, slow=(350, 240, 0.0625)),
+    "restrained wheelset": dict(ramp_from=250, kick=3e-3, slow=(200, 150, 0.125)),
+    "icf37": dict(ramp_from=450, kick=5e-3, slow=(350, 240, 0.03125)),
 }
+#: The targets of issue 35 for icf37's rows (none is set for the restrained wheelset).
+NONLINEAR_TARGETS = {"fold": "<= 3 s CPU", "branch": "<= 10 s", "study": "<= 5 min for 100"}
 
 
 def wheelset_on_profiles():
@@ -639,6 +642,7 @@ def _bifurcation():
     _fold_rows("restrained wheelset", wheelset, **FOLDS["restrained wheelset"])
     _fold_rows("icf37", coach, **FOLDS["icf37"])
     _nonlinear_study_row()
+    _icf37_nonlinear_study_row()
 
 
 def _nonlinear_study_row():
@@ -678,15 +682,62 @@ def _nonlinear_study_row():
     )
 
 
+#: Sets of the icf37 nonlinear study row on 2 workers (extrapolated to 100), and of its
+#: baseline in one process.
+NONLINEAR_STUDY_SETS = (8, 4)
+
+
+def _icf37_nonlinear_study_row():
+    """A nonlinear study of icf37 (railsym study --nonlinear: per set its Hopf point and the
+    fold from a ramp's cycle as the study's Search chooses the ramp) on S1002/60E1 at
+    1676/1600 mm, Shen-Hedrick-Elkins at mu 0.4, the table smoothed over the bifurcation
+    command's width: +-10 % on the primary and secondary suspension, on 2 workers against
+    one process, each extrapolated to 100 sets. Wall clock: the workers' CPU is spent in
+    other processes."""
+    from railsym.hunting.critical import BRANCH_SMOOTHING_MM
+    from railsym.nonlinear.system import Contact, Profiles
+    from railsym.studies import study
+    from railsym.studies.nonlinear import FoldRows
+
+    coach = railsym.load("icf37", PAPER_FIT)
+    profiles = Profiles("S1002", "60E1", "indian-broad", flange_back_mm=1600)
+    contact = Contact(profiles=profiles, creep="shen-hedrick-elkins", friction=0.4,
+                      surface=None, smoothing=BRANCH_SMOOTHING_MM * 1e-3)  # fmt: skip
+    evaluate = FoldRows(contact=contact, speed_range=(5 * KMH, 700 * KMH))
+    variation = study.parse_variation(["primary_*=10%", "secondary_*=10%"], coach.model)
+    sets, one_process = NONLINEAR_STUDY_SETS
+    plan = study.design(coach, "monte-carlo", variation, samples=sets, seed=1)
+    baseline_plan = study.design(coach, "monte-carlo", variation, samples=one_process, seed=1)
+    with tempfile.TemporaryDirectory() as tmp:
+        start = time.perf_counter()
+        path, _ = study.run(coach, plan, Path(tmp) / "two", evaluate=evaluate, workers=2)
+        ours = (time.perf_counter() - start) * 100 / sets
+        stated = study.lowest(path, evaluate)["rows_stating_it"]
+        start = time.perf_counter()
+        study.run(coach, baseline_plan, Path(tmp) / "one", evaluate=evaluate)
+        baseline = (time.perf_counter() - start) * 100 / one_process
+    row(
+        f"nonlinear study of 100 icf37 sets, +-10 % on primary and secondary, 2 workers "
+        f"(measured on {sets}: {stated} folds stated; vs one process, measured on "
+        f"{one_process})",
+        ours,
+        baseline,
+        NONLINEAR_TARGETS["study"],
+    )
+
+
 def _fold_rows(name, vehicle, *, ramp_from, kick, slow):
-    """The nonlinear critical speed to 1 km/h: the fold from a ramp's cycle (a 5 km/h/s
+    """The nonlinear critical speed to 0.5 km/h: the fold from a ramp's cycle (a 5 km/h/s
     ramp, then continuation down to the fold; railsym.hunting.fold), against the ramp
     method alone slow enough for the same accuracy (`slow`: from, to [km/h] and rate [km/h
-    per s] where it lags the fold by under 1 km/h: 0.6 km/h for the restrained wheelset at
-    0.25 km/h per s; icf37 lags 1.9 km/h at 0.25, 1.3 at 0.125 and 0.8 at 0.0625, which
-    the row runs from 350 km/h, where a 5 mm kick hunts). CPU time (time.process_time) for
-    both: the development machine is shared, and its wall clock says more of the others'
-    runs."""
+    per s] where it stops within 0.5 km/h above or below the fold: the restrained wheelset
+    0.6 km/h below it at 0.25 km/h per s, 0.4 at 0.125; icf37 1.9 km/h at 0.25, 1.3 at
+    0.125, 0.8 at 0.0625 and 0.5 at 0.03125 (measured 2026-12-25), which the row runs from
+    350 km/h, where a 5 mm kick hunts). CPU time (time.process_time) for both: the
+    development machine is shared, and its wall clock says more of the others' runs. The
+    fold's own accuracy against the whole branch from the Hopf point:
+    tests/hunting/test_bifurcation.py (the restrained wheelset, 0.05 %) and
+    docs/nonlinear.md (icf37)."""
     from railsym.hunting.fold import fold_from_ramp
     from railsym.hunting.hopf import start_point
     from railsym.hunting.ramp import ramp
@@ -710,7 +761,7 @@ def _fold_rows(name, vehicle, *, ramp_from, kick, slow):
         f"{slow[2]:g} km/h per s from {slow[0]} km/h: hunting stops at {said}); CPU time",
         ours,
         baseline,
-        "<= 15 s",
+        NONLINEAR_TARGETS["fold"] if name == "icf37" else "",
     )
 
 
@@ -742,7 +793,7 @@ def _branch_rows(name, vehicle, *, points, amplitude, excite):
         f"{hopf.speed / KMH:.1f} km/h ({branch.kind}), {verdict}",
         ours,
         False,
-        "<= 60 s",
+        NONLINEAR_TARGETS["branch"] if name == "icf37" else "",
     )
     start = time.perf_counter()
     settings = RAMPS[name]
