@@ -738,21 +738,11 @@ def _fold_rows(name, vehicle, *, ramp_from, kick, slow):
     fold's own accuracy against the whole branch from the Hopf point:
     tests/hunting/test_bifurcation.py (the restrained wheelset, 0.05 %) and
     docs/nonlinear.md (icf37)."""
-    from railsym.hunting.fold import fold_from_ramp
-    from railsym.hunting.hopf import start_point
-    from railsym.hunting.ramp import ramp
-
     start = time.process_time()
-    hopf, _ = start_point(vehicle, (5 * KMH, 700 * KMH))
-    caught = ramp(
-        vehicle, start_speed=ramp_from * KMH, end_speed=100 * KMH, rate=5 * KMH, kick=kick
-    )
-    fold = fold_from_ramp(vehicle, hopf, caught).nonlinear_critical_speed()
+    fold = fold_answer(vehicle, ramp_from=ramp_from, kick=kick)
     ours = time.process_time() - start
     start = time.process_time()
-    slow_ramp = ramp(
-        vehicle, start_speed=slow[0] * KMH, end_speed=slow[1] * KMH, rate=slow[2] * KMH, kick=kick
-    )
+    slow_ramp = slow_ramp_answer(vehicle, slow=slow, kick=kick)
     baseline = time.process_time() - start
     said = "n/a" if slow_ramp.speed is None else f"{slow_ramp.speed / KMH:.1f} km/h"
     row(
@@ -763,6 +753,29 @@ def _fold_rows(name, vehicle, *, ramp_from, kick, slow):
         baseline,
         NONLINEAR_TARGETS["fold"] if name == "icf37" else "",
     )
+
+
+def fold_answer(vehicle, *, ramp_from, kick):
+    """The fold row's answer [m/s]: the fold from the cycle of a 5 km/h per s ramp from
+    `ramp_from` [km/h] after `kick` [m] (railsym.hunting.fold), None where none."""
+    from railsym.hunting.fold import fold_from_ramp
+    from railsym.hunting.hopf import start_point
+    from railsym.hunting.ramp import ramp
+
+    hopf, _ = start_point(vehicle, (5 * KMH, 700 * KMH))
+    caught = ramp(
+        vehicle, start_speed=ramp_from * KMH, end_speed=100 * KMH, rate=5 * KMH, kick=kick
+    )
+    return fold_from_ramp(vehicle, hopf, caught).nonlinear_critical_speed()
+
+
+def slow_ramp_answer(vehicle, *, slow, kick):
+    """The fold row's baseline: the ramp alone, `slow` = (from, to [km/h], rate [km/h per
+    s]), after `kick` [m] (a RampResult)."""
+    from railsym.hunting.ramp import ramp
+
+    low, high, rate = slow[1] * KMH, slow[0] * KMH, slow[2] * KMH
+    return ramp(vehicle, start_speed=high, end_speed=low, rate=rate, kick=kick)
 
 
 def _branch_rows(name, vehicle, *, points, amplitude, excite):

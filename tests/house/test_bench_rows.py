@@ -42,6 +42,21 @@ def test_the_wheelset_ramp_row_says_the_documented_answer(bench):
     assert round(answer.speed / KMH, 1) == 158.1
 
 
+def test_the_fold_rows_say_the_documented_folds_and_the_baseline_their_accuracy(bench):
+    """The fold row's answers are the folds docs/nonlinear.md states (the restrained
+    wheelset's the branch's own, tests/hunting/test_bifurcation.py), and the restrained
+    wheelset's slow ramp, its baseline, stops within the 0.5 km/h the row claims of it
+    (icf37's baseline, 30 s of CPU, is measured in the docstring of benchmarks/run.py)."""
+    wheelset, coach = bench.wheelset_on_profiles(), bench.icf37_on_profiles()
+    first, second = bench.FOLDS["restrained wheelset"], bench.FOLDS["icf37"]
+    fold = bench.fold_answer(wheelset, ramp_from=first["ramp_from"], kick=first["kick"])
+    assert round(fold / KMH, 1) == 159.5
+    slow = bench.slow_ramp_answer(wheelset, slow=first["slow"], kick=first["kick"])
+    assert abs(slow.speed - fold) < 0.5 * KMH
+    icf37 = bench.fold_answer(coach, ramp_from=second["ramp_from"], kick=second["kick"])
+    assert round(icf37 / KMH, 1) == 245.9
+
+
 def test_every_ramp_of_the_icf37_rows_starts_where_its_kick_hunts(bench):
     """The ramp row's and the fold row's START (and the fold row's slow baseline ramp's):
     a 10 s run of the kick there is sustained hunting; the kick the ramp row once used
