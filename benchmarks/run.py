@@ -157,18 +157,7 @@ def main():
     modal = _modal(model, params, speed)
 
     _critical_speed_rows(model, params, modal)
-    exact = best(lambda: sensitivity(Vehicle(model, params)), repeat=3)
-    start = time.perf_counter()
-    sensitivity(Vehicle(model, params), method="fd")
-    fd = time.perf_counter() - start
-    one = best(lambda: critical_speed(Vehicle(model, params), kinds=False), repeat=3)
-    row(
-        f"sensitivity of Vc to all {len(model.parameter_names)} parameters, exact (vs central "
-        f"differences); = {exact / one:.1f} critical-speed computations",
-        exact,
-        fd,
-        "<= 3 x one critical speed, >= 100 x faster than central differences",
-    )
+    _sensitivity_row(model, params)
     _ride(model, params, speed)
     _contact()
     _profiles_critical_speed(model, params)
@@ -199,6 +188,34 @@ def _generation():
         row("  one process per core (vs one process, --jobs 1)", cold, serial, "")
         warm = run([sys.executable, "-m", "generator", "--out", tmp, "icf37"])
         row("make generate, nothing changed", warm, False, "<= 1 s")
+
+
+#: The sensitivity row's speeds [km/h]: icf37's default set is stable to 400 km/h (its
+#: critical speed 439.5 km/h), so the range reaches past it.
+SENSITIVITY_RANGE_KMH = (5, 700)
+
+
+def _sensitivity_row(model, params):
+    """The critical speed's exact derivatives to every parameter against central
+    differences and against one critical speed, all over SENSITIVITY_RANGE_KMH."""
+    speeds = tuple(v * KMH for v in SENSITIVITY_RANGE_KMH)
+    exact = best(lambda: sensitivity(Vehicle(model, params), speed_range=speeds), repeat=3)
+    start = time.perf_counter()
+    sensitivity(Vehicle(model, params), method="fd", speed_range=speeds)
+    fd = time.perf_counter() - start
+    found = critical_speed(Vehicle(model, params), kinds=False, speed_range=speeds)
+    one = best(
+        lambda: critical_speed(Vehicle(model, params), kinds=False, speed_range=speeds), repeat=3
+    )
+    low, high = SENSITIVITY_RANGE_KMH
+    row(
+        f"sensitivity of Vc ({found.critical_speed / KMH:.1f} km/h, {low}-{high} km/h) to all "
+        f"{len(model.parameter_names)} parameters, exact (vs central differences); = "
+        f"{exact / one:.1f} critical-speed computations",
+        exact,
+        fd,
+        "<= 3 x one critical speed, >= 100 x faster than central differences",
+    )
 
 
 def _critical_speed_rows(model, params, modal):
@@ -1028,6 +1045,11 @@ if __name__ == "__main__":
         params = model.default_parameters()
         _critical_speed_rows(model, params, _modal(model, params, 80 * KMH))
         _studies(model, params)
+    elif sys.argv[1:] == ["sensitivity"]:
+        print("| what | railsym | baseline | baseline / railsym | target |")
+        print("|---|---|---|---|---|")
+        model = railsym.load_model("icf37")
+        _sensitivity_row(model, model.default_parameters())
     elif sys.argv[1:] == ["generate"]:
         print("| what | railsym | baseline | baseline / railsym | target |")
         print("|---|---|---|---|---|")
