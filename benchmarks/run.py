@@ -647,15 +647,9 @@ def _bifurcation():
     whose branch reaches its fold, and icf37, 40 orbits (wheelset_on_profiles,
     icf37_on_profiles)."""
     wheelset = wheelset_on_profiles()
-    _branch_rows(
-        "restrained wheelset",
-        wheelset,
-        points=110,
-        amplitude=2e-5,
-        excite=(150, 400, 1, 1e-3),
-    )
+    _branch_rows("restrained wheelset", wheelset)
     coach = icf37_on_profiles()
-    _branch_rows("icf37", coach, points=40, amplitude=5e-5, excite=(300, 560, 10, 5e-3))
+    _branch_rows("icf37", coach)
     _fold_rows("restrained wheelset", wheelset, **FOLDS["restrained wheelset"])
     _fold_rows("icf37", coach, **FOLDS["icf37"])
     _nonlinear_study_row()
@@ -668,17 +662,12 @@ def _nonlinear_study_row():
     sweep --nonlinear), one process each: the restrained wheelset on S1002/60E1, five yaw
     stiffnesses 4-10 MN m/rad. CPU time."""
     from railsym.hunting.continuation import Settings
-    from railsym.nonlinear.system import Contact, Profiles
     from railsym.studies import study
-    from railsym.studies.nonlinear import Case, FoldRows, nonlinear_sweep
+    from railsym.studies.nonlinear import Case, nonlinear_sweep
 
-    wheelset = railsym.load("wheelset_restrained")
-    contact = Contact(profiles=Profiles("S1002", "60E1", "standard"), creep="linear",
-                      friction=None, surface=None, smoothing=1e-4)  # fmt: skip
-    speeds = (5 * KMH, 700 * KMH)
+    wheelset, plan, evaluate = wheelset_study()
+    contact, speeds = evaluate.contact, evaluate.speed_range
     name = "restraint_yaw_stiffness"
-    plan = study.design(wheelset, "grid", {name: ("value", 4e6, 1e7)}, levels=5)
-    evaluate = FoldRows(contact=contact, speed_range=speeds)
     with tempfile.TemporaryDirectory() as tmp:
         start = time.process_time()
         path, _ = study.run(wheelset, plan, Path(tmp), evaluate=evaluate)
@@ -699,6 +688,38 @@ def _nonlinear_study_row():
     )
 
 
+def wheelset_study():
+    """The restrained wheelset's nonlinear study row: (the vehicle, the plan of five yaw
+    stiffnesses 4-10 MN m/rad, FoldRows on S1002/60E1 with Kalker's linear law)."""
+    from railsym.nonlinear.system import Contact, Profiles
+    from railsym.studies import study
+    from railsym.studies.nonlinear import FoldRows
+
+    wheelset = railsym.load("wheelset_restrained")
+    contact = Contact(profiles=Profiles("S1002", "60E1", "standard"), creep="linear",
+                      friction=None, surface=None, smoothing=1e-4)  # fmt: skip
+    name = "restraint_yaw_stiffness"
+    plan = study.design(wheelset, "grid", {name: ("value", 4e6, 1e7)}, levels=5)
+    return wheelset, plan, FoldRows(contact=contact, speed_range=(5 * KMH, 700 * KMH))
+
+
+def icf37_study(sets):
+    """icf37's nonlinear study row (_icf37_nonlinear_study_row): (the vehicle, the plan of
+    `sets` sets, FoldRows)."""
+    from railsym.hunting.critical import BRANCH_SMOOTHING_MM
+    from railsym.nonlinear.system import Contact, Profiles
+    from railsym.studies import study
+    from railsym.studies.nonlinear import FoldRows
+
+    coach = railsym.load("icf37", PAPER_FIT)
+    profiles = Profiles("S1002", "60E1", "indian-broad", flange_back_mm=1600)
+    contact = Contact(profiles=profiles, creep="shen-hedrick-elkins", friction=0.4,
+                      surface=None, smoothing=BRANCH_SMOOTHING_MM * 1e-3)  # fmt: skip
+    variation = study.parse_variation(["primary_*=10%", "secondary_*=10%"], coach.model)
+    plan = study.design(coach, "monte-carlo", variation, samples=sets, seed=1)
+    return coach, plan, FoldRows(contact=contact, speed_range=(5 * KMH, 700 * KMH))
+
+
 #: Sets of the icf37 nonlinear study row on 2 workers (extrapolated to 100), and of its
 #: baseline in one process.
 NONLINEAR_STUDY_SETS = (8, 4)
@@ -711,20 +732,11 @@ def _icf37_nonlinear_study_row():
     command's width: +-10 % on the primary and secondary suspension, on 2 workers against
     one process, each extrapolated to 100 sets. Wall clock: the workers' CPU is spent in
     other processes."""
-    from railsym.hunting.critical import BRANCH_SMOOTHING_MM
-    from railsym.nonlinear.system import Contact, Profiles
     from railsym.studies import study
-    from railsym.studies.nonlinear import FoldRows
 
-    coach = railsym.load("icf37", PAPER_FIT)
-    profiles = Profiles("S1002", "60E1", "indian-broad", flange_back_mm=1600)
-    contact = Contact(profiles=profiles, creep="shen-hedrick-elkins", friction=0.4,
-                      surface=None, smoothing=BRANCH_SMOOTHING_MM * 1e-3)  # fmt: skip
-    evaluate = FoldRows(contact=contact, speed_range=(5 * KMH, 700 * KMH))
-    variation = study.parse_variation(["primary_*=10%", "secondary_*=10%"], coach.model)
     sets, one_process = NONLINEAR_STUDY_SETS
-    plan = study.design(coach, "monte-carlo", variation, samples=sets, seed=1)
-    baseline_plan = study.design(coach, "monte-carlo", variation, samples=one_process, seed=1)
+    coach, plan, evaluate = icf37_study(sets)
+    _, baseline_plan, _ = icf37_study(one_process)
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
         path, _ = study.run(coach, plan, Path(tmp) / "two", evaluate=evaluate, workers=2)
@@ -795,21 +807,47 @@ def slow_ramp_answer(vehicle, *, slow, kick):
     return ramp(vehicle, start_speed=high, end_speed=low, rate=rate, kick=kick)
 
 
-def _branch_rows(name, vehicle, *, points, amplitude, excite):
-    """The branch's row (time, verdict or why it is partial), the ramp method's (RAMPS:
-    its kick at its START, 1 km/h per s down to 100 km/h; ramp_answer) and the excitation
-    method's (`excite`: from, to, step [km/h] and the kick [m], 10 s at each speed)."""
-    from railsym.errors import InputError
+#: The branch rows' orbits and first amplitude [m], and their excitation row (`excite`:
+#: from, to, step [km/h] and the kick [m], 10 s at each speed).
+BRANCHES = {
+    "restrained wheelset": dict(points=110, amplitude=2e-5, excite=(150, 400, 1, 1e-3)),
+    "icf37": dict(points=40, amplitude=5e-5, excite=(300, 560, 10, 5e-3)),
+}
+
+
+def branch_answer(vehicle, *, points, amplitude):
+    """The branch row's answer: (the linear CriticalSpeed over 5-700 km/h, the Hopf point,
+    the Branch of `points` orbits from it, the first at `amplitude` [m])."""
     from railsym.hunting.continuation import Settings, follow
     from railsym.hunting.hopf import hopf_point
     from railsym.linear.stability import critical_speed
 
-    start = time.perf_counter()
     found_linear = critical_speed(vehicle.linear, speed_range=(5 * KMH, 700 * KMH))
-    linear = found_linear.critical_speed
-    hopf = hopf_point(vehicle, linear)
+    hopf = hopf_point(vehicle, found_linear.critical_speed)
     branch = follow(vehicle, hopf, settings=Settings(points=points, start_amplitude=amplitude))
+    return found_linear, hopf, branch
+
+
+def excitation_answer(vehicle, excite):
+    """The excitation row's answer: (its speeds [m/s], the ExcitationResult)."""
+    from railsym.hunting.excitation import excitation, speed_list
+
+    low, high, step, kick = excite
+    speeds = speed_list(low * KMH, high * KMH, step * KMH)
+    return speeds, excitation(vehicle, speeds, kick=kick, duration=10.0)
+
+
+def _branch_rows(name, vehicle):
+    """The branch's row (time, verdict or why it is partial; BRANCHES), the ramp method's
+    (RAMPS: its kick at its START, 1 km/h per s down to 100 km/h; ramp_answer) and the
+    excitation method's (BRANCHES' `excite`)."""
+    from railsym.errors import InputError
+
+    points, amplitude = BRANCHES[name]["points"], BRANCHES[name]["amplitude"]
+    start = time.perf_counter()
+    found_linear, hopf, branch = branch_answer(vehicle, points=points, amplitude=amplitude)
     ours = time.perf_counter() - start
+    linear = found_linear.critical_speed
     found = branch.nonlinear_critical_speed()
     verdict = (
         f"nonlinear critical speed {found / KMH:.1f} km/h"
@@ -839,12 +877,9 @@ def _branch_rows(name, vehicle, *, points, amplitude, excite):
         False,
         "beside the fold",
     )
-    from railsym.hunting.excitation import excitation, speed_list
-
-    low, high, step, kick = excite
-    speeds = speed_list(low * KMH, high * KMH, step * KMH)
+    low, high, step, kick = BRANCHES[name]["excite"]
     start = time.perf_counter()
-    found = excitation(vehicle, speeds, kick=kick, duration=10.0)
+    speeds, found = excitation_answer(vehicle, BRANCHES[name]["excite"])
     said = found.reason if found.speed is None else f"{found.speed / KMH:.1f} km/h"
     row(
         f"{name} excitation method, {kick * 1e3:g} mm kick at {low}-{high} km/h by {step} "

@@ -70,3 +70,51 @@ def test_every_ramp_of_the_icf37_rows_starts_where_its_kick_hunts(bench):
         assert run.verdict == "sustained", (speed, kick, run.verdict)
     old = excitation(coach, [450 * KMH], kick=3e-3, duration=10.0).runs[0]
     assert old.verdict != "sustained"
+
+
+def test_the_branch_ramp_and_excitation_rows_say_the_documented_answers(bench):
+    """docs/nonlinear.md's table: the restrained wheelset's 110 orbits from its
+    subcritical Hopf point at 490.3 km/h reach the fold at 159.5 km/h, and a 1 mm kick
+    hunts from 160.0 km/h; on icf37 a 5 mm kick at 1 km/h per s from 450 km/h stops hunting
+    at 241.0 km/h and hunts from 340.0 km/h on the 10 km/h grid. (icf37's 40 orbits, 7 s,
+    are left to the bench; its Hopf point is the one tests/data/branch-icf37-s1002-mu0.4
+    records.)"""
+    wheelset, coach = bench.wheelset_on_profiles(), bench.icf37_on_profiles()
+    settings = bench.BRANCHES["restrained wheelset"]
+    _, hopf, branch = bench.branch_answer(
+        wheelset, points=settings["points"], amplitude=settings["amplitude"]
+    )
+    assert round(hopf.speed / KMH, 1) == 490.3 and branch.kind == "subcritical"
+    assert round(branch.nonlinear_critical_speed() / KMH, 1) == 159.5
+    _, found = bench.excitation_answer(wheelset, settings["excite"])
+    assert round(found.speed / KMH, 1) == 160.0
+    start = start_point(coach, (5 * KMH, 700 * KMH), without_jacobian=True)
+    answer = bench.ramp_answer(coach, start, **bench.RAMPS["icf37"])
+    assert round(answer.speed / KMH, 1) == 241.0
+    _, found = bench.excitation_answer(coach, bench.BRANCHES["icf37"]["excite"])
+    assert round(found.speed / KMH, 1) == 340.0
+
+
+def test_the_linear_rows_say_the_default_sets_verdicts(bench):
+    """The critical speed row's 'stable over the whole range' (5-400 km/h) and the
+    sensitivity row's 439.5 km/h over SENSITIVITY_RANGE_KMH: the default set's critical
+    speed the README's critical-speed example states."""
+    from railsym import critical_speed, load
+
+    coach = load("icf37")
+    assert critical_speed(coach, kinds=False).critical_speed is None
+    speeds = tuple(v * KMH for v in bench.SENSITIVITY_RANGE_KMH)
+    found = critical_speed(coach, kinds=False, speed_range=speeds)
+    assert round(found.critical_speed / KMH, 1) == 439.5
+
+
+def test_the_nonlinear_study_rows_state_their_folds(bench, tmp_path):
+    """The study rows' 'folds stated': all five of the restrained wheelset's yaw
+    stiffnesses (docs/nonlinear.md), and both of two icf37 sets drawn as the row draws
+    its eight (8 of 8 stated there; two keep this test at about 10 s)."""
+    from railsym.studies import study
+
+    for vehicle, plan, evaluate in (bench.wheelset_study(), bench.icf37_study(2)):
+        path, _ = study.run(vehicle, plan, tmp_path / vehicle.name, evaluate=evaluate)
+        said = study.lowest(path, evaluate)
+        assert said["rows_stating_it"] == said["rows"] == len(plan.rows)
