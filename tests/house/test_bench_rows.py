@@ -76,9 +76,9 @@ def test_the_branch_ramp_and_excitation_rows_say_the_documented_answers(bench):
     """docs/nonlinear.md's table: the restrained wheelset's 110 orbits from its
     subcritical Hopf point at 490.3 km/h reach the fold at 159.5 km/h, and a 1 mm kick
     hunts from 160.0 km/h; on icf37 a 5 mm kick at 1 km/h per s from 450 km/h stops hunting
-    at 241.0 km/h and hunts from 340.0 km/h on the 10 km/h grid. (icf37's 40 orbits, 7 s,
-    are left to the bench; its Hopf point is the one tests/data/branch-icf37-s1002-mu0.4
-    records.)"""
+    at 241.0 km/h and hunts from 340.0 km/h on the 10 km/h grid; its 40 orbits from the
+    Hopf point at 553.4 km/h, whose kind they leave undetermined, end before the fold
+    (about 41 orbits on), so they state no nonlinear critical speed."""
     wheelset, coach = bench.wheelset_on_profiles(), bench.icf37_on_profiles()
     settings = bench.BRANCHES["restrained wheelset"]
     _, hopf, branch = bench.branch_answer(
@@ -93,6 +93,12 @@ def test_the_branch_ramp_and_excitation_rows_say_the_documented_answers(bench):
     assert round(answer.speed / KMH, 1) == 241.0
     _, found = bench.excitation_answer(coach, bench.BRANCHES["icf37"]["excite"])
     assert round(found.speed / KMH, 1) == 340.0
+    settings = bench.BRANCHES["icf37"]
+    _, hopf, branch = bench.branch_answer(
+        coach, points=settings["points"], amplitude=settings["amplitude"]
+    )
+    assert round(hopf.speed / KMH, 1) == 553.4 and branch.kind == "undetermined"
+    assert branch.nonlinear_critical_speed() is None and not branch.doubts
 
 
 def test_the_linear_rows_say_the_default_sets_verdicts(bench):
