@@ -11,7 +11,7 @@ from pathlib import Path
 
 from . import models, wheel_rail_emit
 from .emit import ROOT
-from .run import timed
+from .run import forks, timed
 
 #: Most processes `--jobs` may ask for: one per model and one for wheel_rail is all a run
 #: can use, and each process holds its own SymPy cache (up to about 150 MB).
@@ -34,8 +34,7 @@ def _pool(jobs):
     same in any process, so the files are the same bytes as in one process."""
     if jobs <= 1:
         return None
-    methods = multiprocessing.get_all_start_methods()
-    context = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+    context = multiprocessing.get_context("fork" if forks() else "spawn")
     return ProcessPoolExecutor(max_workers=jobs, mp_context=context)
 
 
@@ -65,17 +64,18 @@ def main(argv=None) -> int:
         )
         return 2
     tasks = [wheel_rail_emit.NAME, *names]
-    jobs = min(args.jobs or os.cpu_count() or 1, len(tasks))
-    pool = _pool(jobs)
+    cores = args.jobs or os.cpu_count() or 1
+    pool = _pool(min(cores, len(tasks)))
+    side = cores > len(tasks) - 1  # a core for each model's LaTeX too (icf37 alone: 2)
     if pool is None:
         for name in tasks:
-            status, seconds = timed(name, args.out, args.force)
+            status, seconds = timed(name, args.out, args.force, side=side)
             print(f"{name}: {status} ({seconds:.1f} s)")
         return 0
     with pool:
         # the models started before wheel_rail (icf37 alone takes the longest), each
         # printed in the usual order
-        futures = {name: pool.submit(timed, name, args.out, args.force)
+        futures = {name: pool.submit(timed, name, args.out, args.force, side=side)
                    for name in reversed(tasks)}  # fmt: skip
         for name in tasks:
             status, seconds = futures[name].result()

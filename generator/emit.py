@@ -516,15 +516,14 @@ def index_tables(blocks, input_blocks, n, n_inputs):
     return out
 
 
-def render(derivation: Derivation, digest: str, inputs) -> dict:
-    """{suffix: text} of every generated file of one model."""
+def _common(derivation: Derivation, digest: str, inputs) -> dict:
+    """What every template of one model is rendered with."""
     model = derivation.model
-    n = len(derivation.coordinates)
-    common = dict(
+    return dict(
         model=model,
         digest=digest,
         command=GENERATOR_COMMAND,
-        n=n,
+        n=len(derivation.coordinates),
         parameters=list(model.parameters.values()),
         n_inputs=len(all_inputs(derivation)),
         n_track_inputs=len(derivation.inputs),
@@ -532,6 +531,18 @@ def render(derivation: Derivation, digest: str, inputs) -> dict:
         format_version=FORMAT_VERSION,
         sympy_version=sp.__version__,
     )
+
+
+def render_tex(derivation: Derivation, digest: str, inputs) -> str:
+    """The text of generated/<model>.tex (a step of its own: the generator may run it in
+    a process beside the code's)."""
+    return latex.render(template_environment(), derivation, _common(derivation, digest, inputs))
+
+
+def render(derivation: Derivation, digest: str, inputs, *, tex=True) -> dict:
+    """{suffix: text} of every generated file of one model (without the .tex if not
+    `tex`: render_tex)."""
+    common = _common(derivation, digest, inputs)
     env = template_environment()
     shared = _backend_blocks(derivation)
     python = Memoised(PyPrinter())
@@ -540,14 +551,15 @@ def render(derivation: Derivation, digest: str, inputs) -> dict:
             **common,
             **_code_context(derivation, python, True, shared),
             **curve_derivatives(derivation, shared[1], python),
-            **drawing_context(model),
+            **drawing_context(derivation.model),
         ),
         ".c": env.get_template("c_module.c.j2").render(
             **common, **_code_context(derivation, Memoised(CPrinter()), False, shared)
         ),
-        ".tex": latex.render(env, derivation, common),
         ".json": metadata(derivation, digest, inputs).to_json(),
     }
+    if tex:
+        files[".tex"] = latex.render(env, derivation, common)
     return files
 
 

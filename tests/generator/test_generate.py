@@ -91,6 +91,28 @@ def test_unchanged_models_are_skipped(tmp_path):
     assert all(line.split(": ")[1].startswith("unchanged") for line in printed.strip().splitlines())
 
 
+@pytest.mark.parametrize("side", [False, True])
+def test_the_latex_beside_the_code_changes_no_byte(tmp_path, side):
+    """A model's LaTeX printed in a forked process beside its code (what one model on two
+    cores does) or in the same process: the committed files either way."""
+    from generator.run import generate
+
+    assert generate("wheelset_restrained", tmp_path, force=True, side=side) == "written"
+    for suffix in SUFFIXES:
+        name = f"wheelset_restrained{suffix}"
+        assert (tmp_path / name).read_bytes() == (ROOT / "generated" / name).read_bytes(), name
+
+
+def test_a_task_beside_that_fails_says_why():
+    from generator.run import beside
+
+    def broken():
+        raise ValueError("no such element")
+
+    with pytest.raises(RuntimeError, match="broken failed in its process: ValueError: no such"):
+        beside(broken)()
+
+
 @pytest.fixture
 def checkout(tmp_path, monkeypatch):
     """A copy of the sources and generated code, used through RAILSYM_GENERATED."""
