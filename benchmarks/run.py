@@ -176,9 +176,9 @@ def _generation():
         script.write_text(LAGRANGE_BASELINE.format(root=str(ROOT)))
         baseline = run([sys.executable, str(script)], timeout=BASELINE_LIMIT_S)
         row(
-            "make generate icf37, cold, one process per core (icf37 beside wheel_rail; vs "
-            "sympy.physics.mechanics LagrangesMethod + linearize, same energies, no "
-            "dissipation or creep)",
+            "make generate icf37, cold, one process per core (icf37 beside wheel_rail, its "
+            "LaTeX beside its code; vs sympy.physics.mechanics LagrangesMethod + linearize, "
+            "same energies, no dissipation or creep)",
             cold,
             baseline,
             "<= 10 s",
