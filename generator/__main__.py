@@ -66,7 +66,7 @@ def main(argv=None) -> int:
     tasks = [wheel_rail_emit.NAME, *names]
     cores = args.jobs or os.cpu_count() or 1
     pool = _pool(min(cores, len(tasks)))
-    side = cores > len(tasks) - 1  # a core for each model's LaTeX too (icf37 alone: 2)
+    side = cores > len(names)  # cores to spare: each model's LaTeX beside its code too
     if pool is None:
         for name in tasks:
             status, seconds = timed(name, args.out, args.force, side=side)
