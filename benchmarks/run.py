@@ -175,10 +175,15 @@ def _generation():
         script = Path(tmp) / "baseline.py"
         script.write_text(LAGRANGE_BASELINE.format(root=str(ROOT)))
         baseline = run([sys.executable, str(script)], timeout=BASELINE_LIMIT_S)
+        layout = (
+            "icf37 beside wheel_rail, its LaTeX beside its code"
+            if (os.cpu_count() or 1) > 1
+            else "one core: all in one process"
+        )
         row(
-            "make generate icf37, cold, one process per core (icf37 beside wheel_rail, its "
-            "LaTeX beside its code; vs sympy.physics.mechanics LagrangesMethod + linearize, "
-            "same energies, no dissipation or creep)",
+            f"make generate icf37, cold, one process per core ({layout}; vs "
+            "sympy.physics.mechanics LagrangesMethod + linearize, same energies, no "
+            "dissipation or creep)",
             cold,
             baseline,
             "<= 10 s",
@@ -590,8 +595,10 @@ RAMPS = {
 
 
 #: The fold rows' ramp (5 km/h per s from `ramp_from` after `kick`) and their baseline, the
-#: slow ramp (`slow`: from, to [km/h], rate [km/h per s]) that stops within 0.5 km/h of the
-#: fold; each kick hunts at its START (a 5 mm kick dies out on icf37 at 300 km/h).
+#: slow ramp (`slow`: from, to [km/h], rate [km/h per s]) that stops 0.5 km/h or less below
+#: the fold (icf37 245.4 against 245.9 km/h, 0.35 below the whole branch's 245.75; the
+#: restrained wheelset 159.1 against 159.5, tested); each kick hunts at its START (a 5 mm
+#: kick dies out on icf37 at 300 km/h).
 FOLDS = {
     "restrained wheelset": dict(ramp_from=250, kick=3e-3, slow=(200, 150, 0.125)),
     "icf37": dict(ramp_from=450, kick=5e-3, slow=(350, 240, 0.03125)),
@@ -667,7 +674,7 @@ def _nonlinear_study_row():
 
     wheelset, plan, evaluate = wheelset_study()
     contact, speeds = evaluate.contact, evaluate.speed_range
-    name = "restraint_yaw_stiffness"
+    name = WHEELSET_SWEPT
     with tempfile.TemporaryDirectory() as tmp:
         start = time.process_time()
         path, _ = study.run(wheelset, plan, Path(tmp), evaluate=evaluate)
@@ -688,6 +695,10 @@ def _nonlinear_study_row():
     )
 
 
+#: The parameter the restrained wheelset's nonlinear study row sweeps.
+WHEELSET_SWEPT = "restraint_yaw_stiffness"
+
+
 def wheelset_study():
     """The restrained wheelset's nonlinear study row: (the vehicle, the plan of five yaw
     stiffnesses 4-10 MN m/rad, FoldRows on S1002/60E1 with Kalker's linear law)."""
@@ -698,8 +709,7 @@ def wheelset_study():
     wheelset = railsym.load("wheelset_restrained")
     contact = Contact(profiles=Profiles("S1002", "60E1", "standard"), creep="linear",
                       friction=None, surface=None, smoothing=1e-4)  # fmt: skip
-    name = "restraint_yaw_stiffness"
-    plan = study.design(wheelset, "grid", {name: ("value", 4e6, 1e7)}, levels=5)
+    plan = study.design(wheelset, "grid", {WHEELSET_SWEPT: ("value", 4e6, 1e7)}, levels=5)
     return wheelset, plan, FoldRows(contact=contact, speed_range=(5 * KMH, 700 * KMH))
 
 

@@ -51,8 +51,9 @@ def main(argv=None) -> int:
         "--jobs",
         type=_jobs,
         default=None,
-        help="processes that derive models side by side (default: one per core; 1: all in "
-        "this process)",
+        help="processes that derive models side by side (default: one per core); with more "
+        "than the models, each model's LaTeX is also printed in a process of its own beside "
+        "its code; 1: everything in this process",
     )
     args = parser.parse_args(argv)
     names = args.models or models.names()
@@ -64,9 +65,9 @@ def main(argv=None) -> int:
         )
         return 2
     tasks = [wheel_rail_emit.NAME, *names]
-    cores = args.jobs or os.cpu_count() or 1
-    pool = _pool(min(cores, len(tasks)))
-    side = cores > len(names)  # cores to spare: each model's LaTeX beside its code too
+    jobs = args.jobs or min(os.cpu_count() or 1, MAX_JOBS)
+    pool = _pool(min(jobs, len(tasks)))
+    side = jobs > len(names)  # processes to spare: each model's LaTeX beside its code too
     if pool is None:
         for name in tasks:
             status, seconds = timed(name, args.out, args.force, side=side)

@@ -539,9 +539,8 @@ def render_tex(derivation: Derivation, digest: str, inputs) -> str:
     return latex.render(template_environment(), derivation, _common(derivation, digest, inputs))
 
 
-def render(derivation: Derivation, digest: str, inputs, *, tex=True) -> dict:
-    """{suffix: text} of every generated file of one model (without the .tex if not
-    `tex`: render_tex)."""
+def render(derivation: Derivation, digest: str, inputs) -> dict:
+    """{suffix: text} of the generated files of one model but its .tex (render_tex)."""
     common = _common(derivation, digest, inputs)
     env = template_environment()
     shared = _backend_blocks(derivation)
@@ -558,8 +557,6 @@ def render(derivation: Derivation, digest: str, inputs, *, tex=True) -> dict:
         ),
         ".json": metadata(derivation, digest, inputs).to_json(),
     }
-    if tex:
-        files[".tex"] = latex.render(env, derivation, common)
     return files
 
 

@@ -4,6 +4,7 @@ module of its own so that `python -m generator` can hand tasks to worker process
 from __future__ import annotations
 
 import multiprocessing
+import sys
 import time
 from pathlib import Path
 
@@ -24,11 +25,11 @@ def generate(name: str, out_dir: Path, force: bool = False, *, side=False) -> st
     if not force and existing_hash(out_dir, name) == digest and all(p.exists() for p in outputs):
         return "unchanged"
     derivation = derive(models.build(name))
-    tex = beside(render_tex, derivation, digest, inputs) if side else None
-    files = render(derivation, digest, inputs, tex=tex is None)
-    files |= nonlinear_emit.render(derivation, digest, inputs)
-    if tex is not None:
-        files[".tex"] = tex()
+    with Beside(render_tex, derivation, digest, inputs, forked=side) as tex:
+        files = render(derivation, digest, inputs) | nonlinear_emit.render(
+            derivation, digest, inputs
+        )
+        files[".tex"] = tex.result()
     out_dir.mkdir(parents=True, exist_ok=True)
     # metadata last: a run interrupted midway leaves the old hash, so the next run redoes it
     for suffix in SUFFIXES:
@@ -69,36 +70,54 @@ def timed(name: str, out_dir: Path, force: bool = False, *, side=False):
 
 
 def forks() -> bool:
-    return "fork" in multiprocessing.get_all_start_methods()
+    """Whether worker processes may be forked: on Linux (macOS forks, but its system
+    libraries are not safe to use in a forked child: Python spawns there since 3.8)."""
+    return sys.platform.startswith("linux") and "fork" in multiprocessing.get_all_start_methods()
 
 
-def beside(task, *args):
-    """task(*args) in a forked child (it starts with this process's derivation, nothing is
-    pickled but the result) while the caller goes on: a function that waits for the
-    result. Where the platform does not fork, task runs here, now."""
-    if not forks():
-        value = task(*args)
-        return lambda: value
-    context = multiprocessing.get_context("fork")
-    receive, send = context.Pipe(duplex=False)
-    child = context.Process(target=_send_result, args=(send, task, args))
-    child.start()
-    send.close()
+class Beside:
+    """task(*args) in a forked child while the caller goes on (the child starts with this
+    process's derivation; nothing is pickled but the result), or, where not `forked` or
+    the platform does not fork, here when its result is asked for. Use it in a `with`:
+    leaving the block stops a child whose result was never taken (the caller failed), so
+    that no process is left waiting to hand it over."""
 
-    def result():
+    def __init__(self, task, *args, forked=True):
+        self.task, self.args, self.child = task, args, None
+        if forked and forks():
+            context = multiprocessing.get_context("fork")
+            self.receive, send = context.Pipe(duplex=False)
+            self.child = context.Process(
+                target=_send_result, args=(send, self.receive, task, args), daemon=True
+            )
+            self.child.start()
+            send.close()
+
+    def result(self):
+        if self.child is None:
+            return self.task(*self.args)
         try:
-            done, value = receive.recv()
+            done, value = self.receive.recv()
         except EOFError:
             done, value = False, "it ended without a result"
-        child.join()
         if not done:
-            raise RuntimeError(f"{task.__name__} failed in its process: {value}")
+            raise RuntimeError(f"{self.task.__name__} failed in its process: {value}")
         return value
 
-    return result
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        if self.child is not None:
+            if self.child.is_alive():
+                self.child.terminate()
+            self.child.join()
+            self.receive.close()
+        return False
 
 
-def _send_result(send, task, args):
+def _send_result(send, receive, task, args):
+    receive.close()  # the parent's end: without it a parent gone leaves this send blocked
     try:
         send.send((True, task(*args)))
     except BaseException as exc:  # noqa: BLE001 - said in the parent, which raises

@@ -12,7 +12,7 @@ import sympy
 from conftest import MODELS, ROOT, needs_compiler, source_copy
 
 import railsym
-from generator.run import SUFFIXES  # every file of a model, the nonlinear part included
+from generator.run import SUFFIXES, Beside, forks, generate  # SUFFIXES: every file of a model
 from railsym.errors import GeneratedCodeError
 from railsym.vehicle.generated import GeneratedModel
 
@@ -44,9 +44,9 @@ def run_generator(out, seed, *args):
 @pytest.mark.slow
 def test_generate_twice_is_byte_identical(tmp_path):
     """Two runs with different hash seeds give the same bytes (canonical CSE order), and
-    they are the committed files; one derives every model in its own process, the other
-    in one process per core (the default), so the worker processes change no byte. The
-    two runs go side by side."""
+    they are the committed files; one derives every model in one process (--jobs 1), the
+    other in one process per core (the default), so the worker processes change no byte.
+    The two runs go side by side."""
     runs = [
         start_generator(tmp_path / f"seed{seed}", seed, "--force", *jobs)
         for seed, jobs in ((1, ["--jobs", "1"]), (2, []))
@@ -93,24 +93,49 @@ def test_unchanged_models_are_skipped(tmp_path):
 
 @pytest.mark.parametrize("side", [False, True])
 def test_the_latex_beside_the_code_changes_no_byte(tmp_path, side):
-    """A model's LaTeX printed in a forked process beside its code (what one model on two
-    cores does) or in the same process: the committed files either way."""
-    from generator.run import generate
-
+    """A model's LaTeX printed in a forked process beside its code or in the same
+    process, called here: the committed files either way."""
     assert generate("wheelset_restrained", tmp_path, force=True, side=side) == "written"
     for suffix in SUFFIXES:
         name = f"wheelset_restrained{suffix}"
         assert (tmp_path / name).read_bytes() == (ROOT / "generated" / name).read_bytes(), name
 
 
+def test_one_model_on_two_processes_writes_the_committed_bytes(tmp_path):
+    """What `python -m generator MODEL` does on the 2-core machine: the model in a worker
+    process beside wheel_rail, its LaTeX in a process forked from that worker."""
+    run_generator(tmp_path, 0, "--force", "--jobs", "2", "wheelset_restrained")
+    files = [f"wheelset_restrained{suffix}" for suffix in SUFFIXES]
+    for name in [*files, "wheel_rail.py", "wheel_rail.c"]:
+        assert (tmp_path / name).read_bytes() == (ROOT / "generated" / name).read_bytes(), name
+
+
+def _broken():
+    raise ValueError("no such element")
+
+
+def _large():
+    return "x" * 1_000_000  # more than a pipe holds: the child waits until it is read
+
+
+needs_fork = pytest.mark.skipif(not forks(), reason="tasks beside run in a forked child")
+
+
+@needs_fork
 def test_a_task_beside_that_fails_says_why():
-    from generator.run import beside
+    with Beside(_broken) as task, pytest.raises(RuntimeError, match="ValueError: no such"):
+        task.result()
 
-    def broken():
-        raise ValueError("no such element")
 
-    with pytest.raises(RuntimeError, match="broken failed in its process: ValueError: no such"):
-        beside(broken)()
+@needs_fork
+def test_a_task_beside_whose_caller_fails_is_stopped():
+    """The code's rendering fails while the LaTeX's child waits to hand over its text:
+    leaving the block stops the child (no process is left behind to be waited for)."""
+    with pytest.raises(KeyError), Beside(_large) as task:
+        raise KeyError("the code's template failed")
+    assert task.child.exitcode is not None and not task.child.is_alive()
+    with Beside(_large) as task:
+        assert task.result() == _large()
 
 
 @pytest.fixture

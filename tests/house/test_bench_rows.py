@@ -15,7 +15,8 @@ from railsym.hunting import start_point
 from railsym.hunting.excitation import excitation
 from railsym.units import KMH
 
-#: A ramp and a few 10 s runs of icf37 on profiles: tens of seconds on the 2-core machine.
+#: Ramps, folds, branches, excitations and two small studies on profiles: about a minute
+#: of CPU on the 2-core machine.
 pytestmark = [needs_compiler, pytest.mark.slow]
 BENCH = Path(__file__).resolve().parents[2] / "benchmarks" / "run.py"
 
