@@ -418,17 +418,6 @@ reason = "test"
 # -- shared by hunting/test_critical_speed.py and its command line's tests in cli/
 
 
-#: `railsym simulate --model wheelset_restrained --wheel S1002 --rail 60E1 --gauge standard
-#: --creep-law linear`'s contact (the table unsmoothed).
-BISTABLE_CONTACT = Contact(
-    profiles=Profiles("S1002", "60E1", "standard"),
-    creep="linear",
-    friction=None,
-    surface=None,
-    smoothing=0.0,
-)
-
-
 #: A 0.1 mm kick for 3 s at 165 km/h.
 BISTABLE_KICK_M, BISTABLE_DURATION_S, BISTABLE_KMH = 1e-4, 3.0, 165.0
 
@@ -436,11 +425,13 @@ BISTABLE_KICK_M, BISTABLE_DURATION_S, BISTABLE_KMH = 1e-4, 3.0, 165.0
 @pytest.fixture(scope="session")
 def restrained_bistable():
     """(the restrained wheelset's nonlinear critical speed by its fold [m/s], the kicked
-    run at BISTABLE_KMH) on BISTABLE_CONTACT, as `simulate --nonlinear-critical-speed`."""
+    run at BISTABLE_KMH) on TRADEOFF_PROFILES (`railsym simulate --model wheelset_restrained
+    --wheel S1002 --rail 60E1 --gauge standard --creep-law linear`'s contact, the table
+    unsmoothed), as `simulate --nonlinear-critical-speed`."""
     from railsym.hunting import nonlinear_critical_speed
     from railsym.nonlinear.simulate import simulate
 
-    nonlinear = BISTABLE_CONTACT.on(railsym.load("wheelset_restrained"))
+    nonlinear = TRADEOFF_PROFILES.on(railsym.load("wheelset_restrained"))
     fold = nonlinear_critical_speed(nonlinear, method="fold").speed
     run = simulate(nonlinear, speed=BISTABLE_KMH * KMH, duration=BISTABLE_DURATION_S,
                    kick=BISTABLE_KICK_M)  # fmt: skip
