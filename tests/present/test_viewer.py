@@ -179,7 +179,7 @@ def test_icf37_at_ten_speeds_is_well_under_two_megabytes(coach, tmp_path):
 
     speeds = np.linspace(50, 400, 10) * KMH
     start = time.perf_counter()
-    path = viewer.write_page(coach, OutputFolder(tmp_path), "modes.html", speeds=speeds)
+    path = viewer.write_page(coach, OutputFolder(tmp_path), "modes.html", speeds=speeds).path
     seconds = time.perf_counter() - start
     assert path.stat().st_size < 2_000_000
     print(f"icf37, 10 speeds: {path.stat().st_size / 1e3:.0f} kB in {seconds:.2f} s")

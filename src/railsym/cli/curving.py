@@ -11,10 +11,9 @@ from __future__ import annotations
 
 import json
 
-from ..curving.steady import CONTACT_SMOOTHING_MM, MAX_CURVES
+from ..curving.steady import CONTACT_SMOOTHING_MM
 from ..errors import AnalysisError
-from ..units import KMH
-from .common import cant_base_of, dry_run, output_folder, refuse, show
+from .common import cant_base_of, dry_run, output_folder, show
 from .nonlinear import base_vehicle, check_two_point, nonlinear_contact
 
 
@@ -34,11 +33,16 @@ def register(command):
 
 
 def cmd_curving(args):
-    from ..curving.results import curving_result
+    from ..curving.curve import curve_sweep
+    from ..curving.results import curving_result, unconverged_text
     from ..curving.steady import curving_sweep
     from ..present import curving as drawn
 
-    curves, against = _curves(args)
+    base = cant_base_of(args, cant_mm=args.cant, deficiency=args.cant_deficiency)
+    curves, against = curve_sweep(radii=args.radii or [args.radius],
+                                  speeds=args.speeds or [args.speed], cant_mm=args.cant,
+                                  deficiency_mm=args.cant_deficiency, direction=args.direction,
+                                  cant_base_mm=base)  # fmt: skip
     check_two_point(args)
     vehicle = base_vehicle(args)
     contact = nonlinear_contact(args)
@@ -57,38 +61,5 @@ def cmd_curving(args):
     summary = {"model": vehicle.name, "parameter_set": vehicle.parameter_set,
                "contact": contact.words(), "curves": found}  # fmt: skip
     show(args, summary, "\n".join(r.text() for r in results), files)
-    failed = [r.solution for r in results if not r.converged]
-    if failed:
-        first = failed[0]
-        raise AnalysisError(f"{len(failed)} of {len(results)} curves have no converged "
-                            f"equilibrium; the first, R = {first.curve.radius_m:g} m at "
-                            f"{first.curve.speed / KMH:g} km/h: {first.reason}")  # fmt: skip
-
-
-def _curves(args):
-    """The SteadyCurves of the options (checked), and what a sweep varies."""
-    from ..curving.curve import SteadyCurve
-
-    radii = args.radii or [args.radius]
-    speeds = args.speeds or [args.speed]
-    refuse(len(radii) > 1 and len(speeds) > 1, "sweep either --radii or --speeds, not both")
-    for name, values in (("--radii", radii), ("--speeds", speeds)):
-        refuse(
-            len(values) > MAX_CURVES,
-            f"--{name[2:]} takes at most {MAX_CURVES} values, got {len(values)}",
-        )
-        refuse(len(set(values)) < len(values), f"{name}: each value once")
-    base = cant_base_of(args, cant_mm=args.cant, deficiency=args.cant_deficiency)
-    curves = [
-        SteadyCurve.given(
-            radius_m=radius,
-            speed=speed,
-            cant_mm=args.cant,
-            deficiency_mm=args.cant_deficiency,
-            direction=args.direction,
-            cant_base_mm=base,
-        )
-        for radius in radii
-        for speed in speeds
-    ]
-    return curves, ("speed" if len(speeds) > 1 else "radius")
+    if unconverged_text(results):
+        raise AnalysisError(unconverged_text(results))

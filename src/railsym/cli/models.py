@@ -26,28 +26,16 @@ def cmd_models(args):
 
 
 def cmd_modes(args):
-    from ..linear.derivatives import mode_sensitivities, sensitivities_text
+    from ..linear.derivatives import with_sensitivities
     from ..linear.modal import modes
 
     vehicle = load_vehicle(args)
     if dry_run(args):
         return 0
     result = modes(vehicle, args.speed)
-    moves = {}
     if args.sensitivity:
-        found = mode_sensitivities(vehicle, result.speed, result.modes)
-        moves = {id(m): s for m, s in zip(result.modes, found, strict=True)}
-    names = vehicle.model.parameter_names
-    data = result.as_dict()
-    for entry, mode in zip(data["modes"], result.modes, strict=True):
-        if args.shapes:
-            entry["shape"] = mode.shape_dict()
-        if moves:
-            entry["sensitivity"] = moves[id(mode)].as_dict(names)
-    text = result.text(vehicle)
-    if moves:
-        text += "\n" + sensitivities_text(result.pairs, moves, names)
-    return show(args, data, text)
+        result = with_sensitivities(vehicle, result)
+    return show(args, result.as_dict(shapes=args.shapes), result.text(vehicle))
 
 
 def cmd_equations(args):

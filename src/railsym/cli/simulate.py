@@ -134,8 +134,7 @@ def _fold(args, nonlinear):
 
 
 def cmd_simulate(args):
-    from ..nonlinear import results
-    from ..present.simulation import divergence_text, speeds_text, summary_text
+    from ..present.simulation import divergence_text, speeds_text, summary_text, write_run
 
     nonlinear, speeds, track, layout = _setup(args)
     out = output_folder(args)
@@ -146,8 +145,10 @@ def cmd_simulate(args):
     for speed in speeds:
         sim = _run(args, nonlinear, speed, track, layout)
         folder = f"{speed.start / KMH:g}_km_h" if len(speeds) > 1 else ""
-        runs.append((sim, _write(args, out, sim, results.histories(sim), folder=folder,
-                                 fold=fold)))  # fmt: skip
+        summary = write_run(out, sim, folder=folder, table=args.format, view=args.view,
+                            plots=not args.no_plots, window=args.window, fold=fold,
+                            frequency_hz=args.instability_frequency)  # fmt: skip
+        runs.append((sim, summary))
     summaries = [summary for _, summary in runs]
     if args.json:
         print(json.dumps({"runs": summaries} if len(runs) > 1 else summaries[0], indent=1))
@@ -167,52 +168,10 @@ def _run(args, nonlinear, speed, track, layout=None):
 
     from ..curving.dynamic import simulate_layout
     from ..nonlinear.simulate import simulate
-    from ..present.progress import bar
+    from ..present.progress import fraction_bar
 
     run = simulate if layout is None else partial(simulate_layout, layout=layout)
-    with bar(100, f"simulating {speed.start / KMH:g} km/h", quiet=args.quiet) as advance:
-        done = [0]
-
-        def progress(fraction):
-            step = int(100 * fraction) - done[0]
-            done[0] += step
-            advance(step)
-
+    with fraction_bar(f"simulating {speed.start / KMH:g} km/h", quiet=args.quiet) as progress:
         return run(nonlinear, speed=speed.start, end_speed=speed.end, duration=speed.duration,
                    kick=args.kick, track=track, method=args.method, rtol=args.tolerance,
                    sample_rate=args.sample_rate, progress=progress)  # fmt: skip
-
-
-def _write(args, out, sim, columns, *, folder="", fold=None):
-    """Every file made in memory first, then each written atomically (under `folder` of
-    the output, if given); the summary."""
-    from ..nonlinear import results
-    from ..nonlinear.assessment import assessment_dict
-    from ..present import simulation
-
-    if args.format == "parquet":
-        made = {"histories.parquet": simulation.histories_parquet(columns)}
-    else:
-        made = {"histories.csv": simulation.histories_csv(columns).encode()}
-    if args.view:
-        from ..present.viewer import page_html, simulation_data
-
-        made["simulation.html"] = page_html(simulation_data(sim, columns=columns)).encode()
-    figures = {}
-    if not args.no_plots:
-        figures = {"displacements.png": simulation.displacement_figure(sim, columns),
-                   "forces.png": simulation.forces_figure(sim, columns),
-                   "phase_plane.png": simulation.phase_figure(sim, columns)}  # fmt: skip
-        if sim.curve is not None:
-            figures["curving.png"] = simulation.curving_figure(sim, columns)
-    names = [f"{folder}/{n}" if folder else n for n in (*made, *figures, "summary.json")]
-    summary = results.summary(sim, files=[out.path / n for n in names], window=args.window,
-                              columns=columns, nonlinear_critical_speed=fold)  # fmt: skip
-    summary["en14363"] = assessment_dict(sim, columns=columns,
-                                         frequency_hz=args.instability_frequency)  # fmt: skip
-    for name, data in zip(names, made.values(), strict=False):
-        out.write_bytes(name, data)
-    for name, figure in zip(names[len(made) :], figures.values(), strict=False):
-        out.save_figure(name, figure)
-    out.write_text(names[-1], json.dumps(summary, indent=1) + "\n")
-    return summary

@@ -44,7 +44,6 @@ def view_speeds(args):
 
 
 def cmd_view(args):
-    import time
     from pathlib import Path
 
     from ..present.output import OutputFolder
@@ -56,19 +55,5 @@ def cmd_view(args):
     args._folder = out = OutputFolder(target.parent)
     if dry_run(args):
         return 0
-    start = time.perf_counter()
-    path = write_page(vehicle, out, target.name, speeds=speeds, initial=opening)
-    seconds = time.perf_counter() - start
-    size = path.stat().st_size
-    data = {
-        "page": str(path),
-        "bytes": size,
-        "seconds": round(seconds, 3),
-        "speeds_km_h": [round(v / KMH, 6) for v in speeds],
-    }
-    text = (
-        f"{vehicle.title}, parameter set {vehicle.parameter_set}: modes at {len(speeds)} "
-        f"speed{'s' if len(speeds) > 1 else ''} ({speeds[0] / KMH:g}-{speeds[-1] / KMH:g} "
-        f"km/h)\npage written: {path} ({size / 1e3:.0f} kB in {seconds:.1f} s)"
-    )
-    show(args, data, text, contact=False)
+    page = write_page(vehicle, out, target.name, speeds=speeds, initial=opening)
+    show(args, page.as_dict(), page.text(), contact=False)

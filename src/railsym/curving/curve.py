@@ -26,6 +26,8 @@ from .layout import MAX_CANT_MM, MIN_RADIUS_M
 #: well beyond the 150-165 mm of tilting trains.
 MAX_CANT_DEFICIENCY_MM = 300.0
 DIRECTIONS = {"left": 1.0, "right": -1.0}
+#: At most this many curves in one sweep (each a Newton continuation: ~0.05-1 s).
+MAX_CURVES = 50
 
 
 @dataclass(frozen=True)
@@ -140,6 +142,24 @@ class SteadyCurve:
     def inputs(self, vehicle):
         """The curve inputs of `vehicle`'s generated model (CurveInputs.vector)."""
         return CurveInputs(self.curvature, self.cant_angle).vector(vehicle)
+
+
+def curve_sweep(*, radii, speeds, cant_mm=None, deficiency_mm=None, direction="left",
+                cant_base_mm) -> tuple:  # fmt: skip
+    """(the SteadyCurves of a sweep in radius [m] or in speed [m/s], not both, each value
+    once and at most MAX_CURVES; what it varies, 'radius' or 'speed')."""
+    if len(radii) > 1 and len(speeds) > 1:
+        raise ParameterError("sweep either the radii or the speeds, not both")
+    for name, values in (("radii", radii), ("speeds", speeds)):
+        if len(values) > MAX_CURVES:
+            raise ParameterError(f"{name}: at most {MAX_CURVES} values, got {len(values)}")
+        if len(set(values)) < len(values):
+            raise ParameterError(f"{name}: each value once")
+    curves = [SteadyCurve.given(radius_m=radius, speed=speed, cant_mm=cant_mm,
+                                deficiency_mm=deficiency_mm, direction=direction,
+                                cant_base_mm=cant_base_mm)
+              for radius in radii for speed in speeds]  # fmt: skip
+    return curves, ("speed" if len(speeds) > 1 else "radius")
 
 
 @dataclass(frozen=True)

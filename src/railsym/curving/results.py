@@ -254,6 +254,18 @@ def curving_result(solution: Solution, *, friction=None) -> Curving:
     )
 
 
+def unconverged_text(results) -> str | None:
+    """How many of the Curving `results` have no converged equilibrium and why the first
+    has none (None where every one has)."""
+    failed = [r.solution for r in results if not r.converged]
+    if not failed:
+        return None
+    first = failed[0]
+    return (f"{len(failed)} of {len(results)} curves have no converged equilibrium; the first, "
+            f"R = {first.curve.radius_m:g} m at {first.curve.speed / KMH:g} km/h: "
+            f"{first.reason}")  # fmt: skip
+
+
 def _steep_contact_notes(axles_out):
     """What the single contact point's track-plane creep forces leave out on a wheel in
     flange contact (railsym.nonlinear.forces): the lateral creep force's vertical part,

@@ -48,8 +48,6 @@ from .curve import CurveInputs, SteadyCurve
 FORCE_TOLERANCE = 1e-7
 STEP_TOLERANCE = 1e-10
 MAX_ITERATIONS = 16
-#: At most this many curves in one sweep (each a Newton continuation: ~0.05-1 s).
-MAX_CURVES = 50
 #: Default width [mm] the contact table is smoothed over in curving: it lets Newton pass
 #: S1002/60E1's contact-point jump between tread and flange root (at 0.1 mm the 700 m
 #: point of the README's sweep stops at that jump; 0.5 mm moves the 600 m results by

@@ -204,6 +204,33 @@ def sensitivities_text(pairs, found, names) -> str:
     return "\n".join(lines)
 
 
+@dataclass(frozen=True)
+class SensitiveModes:
+    """The modes at one speed (railsym.modes) with how each moves with every parameter:
+    `moves` a ModeSensitivity per mode of `modal.modes`, over the parameters `names`."""
+
+    modal: object  # ModalResult
+    moves: tuple
+    names: tuple
+
+    def as_dict(self, *, shapes=False) -> dict:
+        found = self.modal.as_dict(shapes=shapes)
+        for entry, moves in zip(found["modes"], self.moves, strict=True):
+            entry["sensitivity"] = moves.as_dict(self.names)
+        return found
+
+    def text(self, vehicle) -> str:
+        by_mode = {id(m): s for m, s in zip(self.modal.modes, self.moves, strict=True)}
+        moved = sensitivities_text(self.modal.pairs, by_mode, self.names)
+        return self.modal.text(vehicle) + "\n" + moved
+
+
+def with_sensitivities(vehicle, modal) -> SensitiveModes:
+    """The ModalResult `modal` of `vehicle` with each mode's exact sensitivities."""
+    moves = mode_sensitivities(vehicle, modal.speed, modal.modes)
+    return SensitiveModes(modal, tuple(moves), tuple(vehicle.model.parameter_names))
+
+
 def mode_sensitivities(vehicle, speed, modes):
     """ModeSensitivity of each of `modes` (from railsym.modes at the same speed)."""
     found = eigen_derivatives(vehicle, speed)

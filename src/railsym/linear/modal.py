@@ -150,7 +150,9 @@ class ModalResult:
     def undamped(self):
         return [m for m in self.pairs if m.stability is Stability.UNDAMPED]
 
-    def as_dict(self):
+    def as_dict(self, *, shapes=False):
+        """The result as JSON; with `shapes` each mode's shape too (Mode.shape_dict)."""
+        entries = [m.as_dict() | ({"shape": m.shape_dict()} if shapes else {}) for m in self.modes]
         return {
             "model": self.model,
             "parameter_set": self.parameter_set,
@@ -161,7 +163,7 @@ class ModalResult:
             "complex_pairs": self.complex_pairs,
             "unstable_modes": len(self.unstable),
             "undamped_modes": len(self.undamped),
-            "modes": [m.as_dict() for m in self.modes],
+            "modes": entries,
         }
 
     def text(self, vehicle) -> str:

@@ -23,6 +23,21 @@ def bar(total, description, *, quiet=False):
         yield progress.update
 
 
+@contextmanager
+def fraction_bar(description, *, quiet=False):
+    """Yields a callable progress(fraction) for work that knows how far it got (0 to 1):
+    a bar of 100 steps (bar)."""
+    with bar(100, description, quiet=quiet) as advance:
+        done = [0]
+
+        def progress(fraction):
+            step = int(100 * fraction) - done[0]
+            done[0] += step
+            advance(step)
+
+        yield progress
+
+
 #: Off a terminal, a run whose estimate stays below this [s] writes no lines: a short
 #: run's stderr holds its verdict alone. The estimate is made again at each step until it
 #: passes (a run whose first steps are fast).

@@ -290,3 +290,45 @@ def divergence_text(sim) -> str:
         return ""
     return (f"railsym: diverged at t = {e.time:.3f} s ({sim.speed.at(e.time) / KMH:.4g} km/h): "
             f"{e.kind} of {e.contact} ({e.detail})")  # fmt: skip
+
+
+# -- a run's files ---------------------------------------------------------------------
+
+
+def write_run(out, sim, *, folder="", table="csv", view=False, plots=True, window=1.0,
+              frequency_hz=None, fold=None) -> dict:  # fmt: skip
+    """A run's files under `folder` of the output `out`: every one made in memory first
+    (a failure leaves none), then each written atomically; the run's summary
+    (railsym.nonlinear.results.summary with its EN 14363 assessment at `frequency_hz`,
+    `fold` the nonlinear critical speed [m/s] where found), which is written last."""
+    import json
+
+    from ..nonlinear import results
+    from ..nonlinear.assessment import assessment_dict
+
+    columns = results.histories(sim)
+    if table == "parquet":
+        made = {"histories.parquet": histories_parquet(columns)}
+    else:
+        made = {"histories.csv": histories_csv(columns).encode()}
+    if view:
+        from .viewer import page_html, simulation_data
+
+        made["simulation.html"] = page_html(simulation_data(sim, columns=columns)).encode()
+    figures = {}
+    if plots:
+        figures = {"displacements.png": displacement_figure(sim, columns),
+                   "forces.png": forces_figure(sim, columns),
+                   "phase_plane.png": phase_figure(sim, columns)}  # fmt: skip
+        if sim.curve is not None:
+            figures["curving.png"] = curving_figure(sim, columns)
+    names = [f"{folder}/{n}" if folder else n for n in (*made, *figures, "summary.json")]
+    summary = results.summary(sim, files=[out.path / n for n in names], window=window,
+                              columns=columns, nonlinear_critical_speed=fold)  # fmt: skip
+    summary["en14363"] = assessment_dict(sim, columns=columns, frequency_hz=frequency_hz)
+    for name, data in zip(names, made.values(), strict=False):
+        out.write_bytes(name, data)
+    for name, figure in zip(names[len(made) :], figures.values(), strict=False):
+        out.save_figure(name, figure)
+    out.write_text(names[-1], json.dumps(summary, indent=1) + "\n")
+    return summary

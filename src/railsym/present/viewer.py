@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -300,10 +301,36 @@ def _escape(text):
     return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
-def write_page(vehicle, out, name, *, speeds, initial=None, grid=None) -> Path:
+@dataclass(frozen=True)
+class ModePage:
+    """A mode-shape page written: where, of what, at which speeds [m/s], in how long."""
+
+    path: Path
+    title: str
+    speeds: tuple
+    seconds: float
+
+    def as_dict(self) -> dict:
+        return {"page": str(self.path), "bytes": self.path.stat().st_size,
+                "seconds": round(self.seconds, 3),
+                "speeds_km_h": [round(v / KMH, 6) for v in self.speeds]}  # fmt: skip
+
+    def text(self) -> str:
+        low, high, count = self.speeds[0] / KMH, self.speeds[-1] / KMH, len(self.speeds)
+        return (f"{self.title}: modes at {count} speed{'s' if count > 1 else ''} ({low:g}-"
+                f"{high:g} km/h)\npage written: {self.path} ({self.path.stat().st_size / 1e3:.0f}"
+                f" kB in {self.seconds:.1f} s)")  # fmt: skip
+
+
+def write_page(vehicle, out, name, *, speeds, initial=None, grid=None) -> ModePage:
     """Write the page for `speeds` [m/s] as `name` into OutputFolder `out`."""
+    import time
+
+    start = time.perf_counter()
     html = page_html(page_data(vehicle, speeds, initial=initial, grid=grid))
-    return out.write_text(name, html)
+    path = out.write_text(name, html)
+    title = f"{vehicle.title}, parameter set {vehicle.parameter_set}"
+    return ModePage(path, title, tuple(speeds), time.perf_counter() - start)
 
 
 def write_simulation_page(sim, out, name="simulation.html", **options) -> Path:
