@@ -471,7 +471,8 @@ def test_every_command_with_profiles_takes_each_wheel_apart():
         (["critical-speed", "--wheel-right", "S1002"], "no effect without --wheel and --rail"),
         (["conicity", *E1, "--rolling-radius-right", "430"],
          "--rolling-radius-right 430 mm differs from the left wheel's 460 mm"),
-        (["conicity", *E1, "--rolling-radius", "100"], "rolling radius 100 mm is not a wheel's"),
+        (["conicity", *E1, "--rolling-radius", "100"],
+         "rolling radius must be in [150, 800] mm, got 100"),
     ],
 )  # fmt: skip
 def test_the_nonlinear_vehicle_refuses_one_wheel_unlike_the_other(

@@ -95,18 +95,18 @@ def count(low, high, what):
     return Kind(f"count of {what}", read, "N")
 
 
-def bounded(low, high, what, *, unit="", closed_low=False):
-    """A number in (low, high) (or [low, high) with closed_low)."""
+def bounded(low, high, what, *, unit="", closed="()"):
+    """A number between low and high, each end open or closed (`closed`: '()', '[)', '(]'
+    or '[]'), in `unit`, which the text may end in ('3mm', '8 s')."""
 
     def read(text):
-        value = _number(text, what)
-        above = value >= low if closed_low else value > low
-        if not (above and value < high):
-            left = "[" if closed_low else "("
-            raise ValueError(
-                f"{what} must be in {left}{low:g}, {high:g}){' ' + unit if unit else ''}, "
-                f"got {value:g}"
-            )
+        t = text.strip()
+        value = _number(t[: -len(unit)] if unit and t.endswith(unit) else t, what)
+        above = value >= low if closed[0] == "[" else value > low
+        below = value <= high if closed[1] == "]" else value < high
+        if not (above and below):
+            raise ValueError(f"{what} must be in {closed[0]}{low:g}, {high:g}{closed[1]}"
+                             f"{' ' + unit if unit else ''}, got {value:g}")  # fmt: skip
         return value
 
     return Kind(what, read, "X", unit)
@@ -257,19 +257,11 @@ def _gauge(text):
     """'standard' (1435 mm), 'indian-broad' (1676), 'metre' (1000) or a gauge in mm."""
     from ..contact.track import GAUGES
 
-    t = text.strip().lower()
-    if t in GAUGES:
-        return t
-    value = _millimetres(t, "--gauge")
-    low, high = GAUGE_RANGE_MM
-    if not low <= value <= high:
-        raise ValueError(f"--gauge {value:g} mm is not a railway gauge ({low:g} to {high:g} mm)")
-    return value
+    t = text.strip()
+    return t.lower() if t.lower() in GAUGES else _GAUGE_MM.read(t)
 
 
-def _millimetres(text, what):
-    t = text.strip().lower()
-    return _number(t[:-2] if t.endswith("mm") else t, what)
+_GAUGE_MM = bounded(*GAUGE_RANGE_MM, "gauge", unit="mm", closed="[]")
 
 
 def _inclination(text):
@@ -283,38 +275,6 @@ def _inclination(text):
         raise ValueError(exc.worded(f"--inclination {text.strip()}")) from None
     if not (math.isfinite(value) and abs(value) <= MAX_INCLINATION):
         raise ValueError(f"--inclination {text!r}: a rail cant is at most 1:10 (0.1)")
-    return value
-
-
-def _amplitude(text):
-    """The amplitude of the wheelset's lateral oscillation in mm ('3', '3mm'); 0: the exact
-    linearisation at the centred position."""
-    value = _millimetres(text, "--amplitude")
-    if not 0.0 <= value <= 20.0:
-        raise ValueError(f"--amplitude {value:g} mm must lie in [0, 20] mm")
-    return value
-
-
-def _shift(text):
-    value = _millimetres(text, "--shifts")
-    if not -20.0 <= value <= 20.0:
-        raise ValueError(f"--shifts {value:g} mm: a wheelset shifts at most 20 mm each way")
-    return value
-
-
-def _flange_back(text):
-    value = _millimetres(text, "--flange-back")
-    if not 400.0 <= value <= 2000.0:
-        raise ValueError(f"--flange-back {value:g} mm is not a flange-back distance (mm)")
-    return value
-
-
-def _rolling_radius(text):
-    """A wheel's nominal rolling radius in mm, in the contact's domain (contact.track)."""
-    value = _millimetres(text, "rolling radius")
-    low, high = ROLLING_RADIUS_RANGE_MM
-    if not low <= value <= high:
-        raise ValueError(f"rolling radius {value:g} mm is not a wheel's ({low:g} to {high:g} mm)")
     return value
 
 
@@ -333,22 +293,6 @@ def _kick(text):
     value = _number(match.group(1), "kick") * _LENGTHS[unit or "mm"]
     if abs(value) > MAX_KICK_MM * 1e-3:
         raise ValueError(f"kick {text!r} is more than {MAX_KICK_MM:g} mm: no wheelset moves so far")
-    return value
-
-
-def _friction(text):
-    """A friction coefficient in (0, 1]."""
-    value = _number(text, "friction coefficient")
-    if not 0.0 < value <= 1.0:
-        raise ValueError(f"friction coefficient must be in (0, 1], got {value:g}")
-    return value
-
-
-def _duration(text):
-    """A duration [s] in (0, MAX_DURATION_S]."""
-    value = _number(text.strip().removesuffix("s").strip(), "duration")
-    if not 0.0 < value <= MAX_DURATION_S:
-        raise ValueError(f"duration must be in (0, {MAX_DURATION_S:g}] s, got {value:g}")
     return value
 
 
@@ -398,7 +342,7 @@ def _curve(text):
 #: The option kinds every command uses (tests feed each of them random text).
 KINDS = {
     "speed": Kind("speed", _speed, "KMH", "km/h"),
-    "damping_ratio": bounded(0.0, 1.0, "damping ratio", closed_low=True),
+    "damping_ratio": bounded(0.0, 1.0, "damping ratio", closed="[)"),
     "relative_step": bounded(0.0, 0.5, "relative step"),
     "percent": bounded(0.0, 100.0, "percentage", unit="%"),
     "frequency": bounded(0.0, MAX_FREQUENCY_HZ, "frequency", unit="Hz"),
@@ -425,32 +369,26 @@ KINDS = {
     "profile": Kind("profile", _profile, "PROFILE"),
     "gauge": Kind("gauge", _gauge, "GAUGE", "mm"),
     "inclination": Kind("inclination", _inclination, "1:N"),
-    "amplitude": Kind("amplitude", _amplitude, "MM", "mm"),
-    "flange_back": Kind("flange-back distance", _flange_back, "MM", "mm"),
-    "rolling_radius": Kind("rolling radius", _rolling_radius, "MM", "mm"),
-    "shift": Kind("lateral shift", _shift, "MM", "mm"),
+    "amplitude": bounded(0.0, 20.0, "amplitude", unit="mm", closed="[]"),
+    "flange_back": bounded(400.0, 2000.0, "flange-back distance", unit="mm", closed="[]"),
+    "rolling_radius": bounded(*ROLLING_RADIUS_RANGE_MM, "rolling radius", unit="mm", closed="[]"),
+    "shift": bounded(-20.0, 20.0, "lateral shift", unit="mm", closed="[]"),
     "kick": Kind("kick", _kick, "LENGTH", "mm"),
-    "duration": Kind("duration", _duration, "S", "s"),
-    "friction": Kind("friction coefficient", _friction, "MU"),
-    "tolerance": bounded(1e-13, 1e-2, "relative tolerance", closed_low=True),
-    "sample_rate": bounded(0.0, MAX_SAMPLE_RATE_HZ + 1e-9, "sample rate", unit="Hz"),
+    "duration": bounded(0.0, MAX_DURATION_S, "duration", unit="s", closed="(]"),
+    "friction": bounded(0.0, 1.0, "friction coefficient", closed="(]"),
+    "tolerance": bounded(1e-13, 1e-2, "relative tolerance", closed="[)"),
+    "sample_rate": bounded(0.0, MAX_SAMPLE_RATE_HZ, "sample rate", unit="Hz", closed="(]"),
     "millimetres": bounded(0.0, 2000.0, "length", unit="mm"),
-    "smoothing": bounded(
-        0.0, MAX_SMOOTHING_M * 1e3 + 1e-9, "contact smoothing", unit="mm", closed_low=True
-    ),
-    "radius": bounded(0.0, 1e6 + 1e-6, "curve radius", unit="m"),
-    "cant": bounded(0.0, MAX_CANT_MM + 1e-9, "cant", unit="mm", closed_low=True),
+    "smoothing": bounded(0.0, MAX_SMOOTHING_M * 1e3, "contact smoothing", unit="mm", closed="[]"),
+    "radius": bounded(0.0, 1e6, "curve radius", unit="m", closed="(]"),
+    "cant": bounded(0.0, MAX_CANT_MM, "cant", unit="mm", closed="[]"),
     "transition": bounded(0.0, 10_000.0, "transition length", unit="m"),
     "cant_deficiency": bounded(
-        -MAX_CANT_DEFICIENCY_MM,
-        MAX_CANT_DEFICIENCY_MM + 1e-9,
-        "cant deficiency",
-        unit="mm",
-        closed_low=True,
-    ),
+        -MAX_CANT_DEFICIENCY_MM, MAX_CANT_DEFICIENCY_MM, "cant deficiency", unit="mm", closed="[]"
+    ),  # fmt: skip
     "factor_range": Kind("NAME=LOW:HIGHx", _factor_range, "NAME=LOW:HIGHx"),
     "curve": Kind("curve", _curve, "R=M,cant=MM,speed=KMH"),
-    "ramp_rate": bounded(0.0, MAX_RAMP_RATE_KMH_S + 1e-9, "ramp rate", unit="km/h per s"),
+    "ramp_rate": bounded(0.0, MAX_RAMP_RATE_KMH_S, "ramp rate", unit="km/h per s", closed="(]"),
 }
 
 

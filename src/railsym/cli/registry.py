@@ -12,8 +12,8 @@ import argparse
 from dataclasses import dataclass
 
 from ..contact.creep_laws import declarations
-from ..curving.dynamic import STRAIGHT_M, TRANSITION_M
 from ..curving.curve import MAX_CURVES
+from ..curving.dynamic import STRAIGHT_M, TRANSITION_M
 from ..errors import RailsymError
 from ..hunting.critical import BRANCH_SMOOTHING_MM, METHODS, RAMP_RATE
 from ..hunting.fold import Search

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import json
-
 from ..curving.steady import CONTACT_SMOOTHING_MM
 from ..studies.study import LINEAR_CHUNK, NONLINEAR_CHUNK
 from .common import dry_run, load_vehicle, output_folder, refuse, show, steady_curves
@@ -132,11 +130,9 @@ def _fold_rows(args):
 
 
 def cmd_calibrate(args):
-    from ..present import plots
+    from ..present.calibration_study import study_of, write_study
     from ..present.progress import bar
-    from ..present.report import CalibrationStudy
     from ..studies import calibration
-    from ..vehicle.parameters import dumps
 
     if not args.conflicts:
         refuse_unused(args, "--conflict-size", "without --conflicts")
@@ -150,18 +146,5 @@ def cmd_calibrate(args):
     with bar(args.starts, "calibration", quiet=args.quiet) as advance:
         result = calibration.calibrate(vehicle, cal, samples=args.samples, starts=args.starts,
                                        progress=advance)  # fmt: skip
-    found = CalibrationStudy(result, calibration.checks(result.probe.vehicle, cal.published,
-                                                        probe=result.probe))  # fmt: skip
-    if args.conflicts and not result.all_met:
-        found.conflicts = calibration.conflicts(vehicle, cal, result, largest=args.conflict_size)
-    if cal.tradeoff is not None:
-        found.tradeoff = calibration.tradeoff(vehicle, cal, result)
-    fitted, record = calibration.calibrated_set(result, vehicle.params)
-    path = out.write_text(f"{cal.output}.toml", dumps(fitted, record))
-    summary = out.write_text("calibration.md", found.markdown(path.name))
-    if found.tradeoff:
-        out.save_figure("tradeoff.png", plots.tradeoff_figure(found.tradeoff, cal))
-    out.write_text("calibration.json", json.dumps(found.as_dict(), indent=2) + "\n")
-    text = "\n".join([f"calibration {cal.name} of {vehicle.name} from {cal.base} -> {path}",
-                      *found.text_lines(), f"summary: {summary}"])  # fmt: skip
-    show(args, dict(found.as_dict(), file=str(path), summary=str(summary)), text)
+    found = study_of(vehicle, cal, result, conflicts=args.conflict_size if args.conflicts else None)
+    show(args, *write_study(out, found, vehicle=vehicle, cal=cal))

@@ -201,3 +201,38 @@ def _sensitivity_rows(found):
 
 def _yes(met):
     return "yes" if met else "NO"
+
+
+def study_of(vehicle, cal, result, *, conflicts=None) -> CalibrationStudy:
+    """The CalibrationStudy of `result`, a fit of `vehicle` to calibration `cal`: its
+    checked statements, the smallest conflicting subsets up to size `conflicts` (where
+    given and targets stay unmet), the trade-off where `cal` declares one."""
+    from ..studies import calibration
+
+    checks = calibration.checks(result.probe.vehicle, cal.published, probe=result.probe)
+    found = CalibrationStudy(result, checks)
+    if conflicts is not None and not result.all_met:
+        found.conflicts = calibration.conflicts(vehicle, cal, result, largest=conflicts)
+    if cal.tradeoff is not None:
+        found.tradeoff = calibration.tradeoff(vehicle, cal, result)
+    return found
+
+
+def write_study(out, found, *, vehicle, cal) -> tuple:
+    """Write the fitted set (cal.output.toml), calibration.md, calibration.json and the
+    trade-off's figure into the output folder `out`: (the summary as JSON, as text)."""
+    import json
+
+    from ..studies.calibration import calibrated_set
+    from ..vehicle.parameters import dumps
+    from .plots import tradeoff_figure
+
+    fitted, record = calibrated_set(found.result, vehicle.params)
+    path = out.write_text(f"{cal.output}.toml", dumps(fitted, record))
+    summary = out.write_text("calibration.md", found.markdown(path.name))
+    if found.tradeoff:
+        out.save_figure("tradeoff.png", tradeoff_figure(found.tradeoff, cal))
+    out.write_text("calibration.json", json.dumps(found.as_dict(), indent=2) + "\n")
+    text = "\n".join([f"calibration {cal.name} of {vehicle.name} from {cal.base} -> {path}",
+                      *found.text_lines(), f"summary: {summary}"])  # fmt: skip
+    return dict(found.as_dict(), file=str(path), summary=str(summary)), text
