@@ -95,7 +95,7 @@ def count(low, high, what):
     return Kind(f"count of {what}", read, "N")
 
 
-def bounded(low, high, what, *, unit="", closed="()"):
+def bounded(low, high, what, *, unit="", closed="()", metavar=None):
     """A number between low and high, each end open or closed (`closed`: '()', '[)', '(]'
     or '[]'), in `unit`, which the text may end in ('3mm', '8 s')."""
 
@@ -109,7 +109,10 @@ def bounded(low, high, what, *, unit="", closed="()"):
                              f"{' ' + unit if unit else ''}, got {value:g}")  # fmt: skip
         return value
 
-    return Kind(what, read, "X", unit)
+    return Kind(what, read, metavar or _METAVARS.get(unit, "X"), unit)
+
+
+_METAVARS = {"mm": "MM", "s": "S", "m": "M", "Hz": "HZ", "%": "PERCENT"}
 
 
 def _speed(text):
@@ -375,7 +378,7 @@ KINDS = {
     "shift": bounded(-20.0, 20.0, "lateral shift", unit="mm", closed="[]"),
     "kick": Kind("kick", _kick, "LENGTH", "mm"),
     "duration": bounded(0.0, MAX_DURATION_S, "duration", unit="s", closed="(]"),
-    "friction": bounded(0.0, 1.0, "friction coefficient", closed="(]"),
+    "friction": bounded(0.0, 1.0, "friction coefficient", closed="(]", metavar="MU"),
     "tolerance": bounded(1e-13, 1e-2, "relative tolerance", closed="[)"),
     "sample_rate": bounded(0.0, MAX_SAMPLE_RATE_HZ, "sample rate", unit="Hz", closed="(]"),
     "millimetres": bounded(0.0, 2000.0, "length", unit="mm"),

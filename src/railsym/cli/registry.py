@@ -52,6 +52,11 @@ def _o(flag, help_text, **settings):
     return Option(flag, help_text, settings)
 
 
+def _n(flag, help_text, low, high, **settings):
+    """A count: a whole number from `low` to `high`."""
+    return Option(flag, help_text, {"type": count(low, high, flag), "metavar": "N"} | settings)
+
+
 def _flag(flag, help_text):
     return Option(flag, help_text, {"action": "store_true"})
 
@@ -75,319 +80,236 @@ _SEARCH = Search()
 
 OPTIONS = {
     # the vehicle
-    "model": _o("--model", "model name (see 'railsym models'; default icf37)", kind="name",
+    "model": _o("--model", "model name (railsym models; default icf37)", kind="name",
                 default="icf37"),
-    "params": _o("--params", "TOML parameter set for the model, or the name of a bundled set "
-                 "(default: the model's default set)", kind="parameter_set"),
-    "set": _o("--set", "override one parameter, e.g. 'conicity=0.2' or "
-              "'primary_lateral_stiffness=5 MN/m' (repeatable)", kind="assignment",
-              dest="overrides", action="append", default=[]),
-    "scale": _o("--scale", "scale every parameter matching a name or pattern, e.g. "
-                "'primary_lateral_damping=-25%%' or 'primary_*_stiffness=1.2' (repeatable; "
-                "applied after every --set, whatever the order on the line)", kind="scale",
-                action="append", default=[]),
-    "backend": _o("--backend", "matrix assembly: compiled C (auto: when a compiler exists) or "
-                  "NumPy", choices=("auto", "c", "numpy"), default="auto",
-                  metavar="{auto,c,numpy}"),
+    "params": _o("--params", "parameter set: a TOML file or a bundled set's name (default: the "
+                 "model's)", kind="parameter_set"),
+    "set": _o("--set", "set one parameter, e.g. 'conicity=0.2' or 'primary_lateral_stiffness=5 "
+              "MN/m' (repeatable)", kind="assignment", dest="overrides", action="append",
+              default=[]),
+    "scale": _o("--scale", "scale the parameters a name or pattern matches, e.g. "
+                "'primary_*_stiffness=1.2' or '...=-25%%' (repeatable; after every --set)",
+                kind="scale", action="append", default=[]),
+    "backend": _o("--backend", "matrix assembly: compiled C (auto: with a compiler) or NumPy",
+                  choices=("auto", "c", "numpy"), default="auto"),
     # the contact from profiles
-    "wheel": _o("--wheel", "wheel profile: built-in name (S1002, EN15302-A, cone-1:40, ...) or "
-                "file (CSV/two columns y z in mm, .prw)", kind="profile"),
-    "rail": _o("--rail", "rail profile: built-in name (60E1, EN15302-rail-A) or file "
-               "(CSV/two columns, .prr)", kind="profile"),
-    "gauge": _o("--gauge", "track gauge with profiles: standard (1435 mm), indian-broad "
-                "(1676), metre (1000) or mm; required with --wheel/--rail", kind="gauge"),
+    "wheel": _o("--wheel", "wheel profile: built-in (S1002, EN15302-A, cone-1:40, ...) or a "
+                "file (CSV y z in mm, .prw)", kind="profile"),
+    "rail": _o("--rail", "rail profile: built-in (60E1, EN15302-rail-A) or a file (CSV, .prr)",
+               kind="profile"),
+    "gauge": _o("--gauge", "track gauge: standard (1435 mm), indian-broad (1676), metre (1000) "
+                "or mm; needed with profiles", kind="gauge"),
     "flange_back": _o("--flange-back", "flange-back distance [mm] (default: the gauge's "
-                      "nominal one, 1360 at 1435 mm, 1600 at 1676 mm)", kind="flange_back"),
+                      "nominal one)", kind="flange_back"),
     "inclination": _o("--inclination", "rail inclination: 1:40 (default), 1:20, none or a "
                       "tangent", kind="inclination", default="1:40"),
-    "wheel_right": _o("--wheel-right", "the right wheel's profile where it is not --wheel's "
-                      "(EN 15302 Annex E9: A on one wheel, B on the other)", kind="profile"),
-    "rolling_radius": _o("--rolling-radius", "the wheels' nominal rolling radius at the tape "
-                         "circle [mm] (default 460, EN 15302's 920 mm wheels); the left "
-                         "wheel's with --rolling-radius-right", kind="rolling_radius"),
-    "rolling_radius_right": _o("--rolling-radius-right", "the right wheel's nominal rolling "
-                               "radius [mm] where it is not the left one's (EN 15302 Annex "
-                               "E5-E8: one wheel of 918 mm)", kind="rolling_radius"),
-    "amplitude": _o("--amplitude", "amplitude of the wheelset's lateral oscillation for the "
-                    "quasi-linear contact [mm] (default 3; 0: linearised at the centred "
-                    "position)", kind="amplitude", default=3.0),
+    "wheel_right": _o("--wheel-right", "the right wheel's profile where it differs (EN 15302 "
+                      "Annex E9)", kind="profile"),
+    "rolling_radius": _o("--rolling-radius", "nominal rolling radius [mm] (default 460; the "
+                         "left wheel's with --rolling-radius-right)", kind="rolling_radius"),
+    "rolling_radius_right": _o("--rolling-radius-right", "the right wheel's rolling radius "
+                               "[mm] where it differs (EN 15302 Annex E5-E8)",
+                               kind="rolling_radius"),
+    "amplitude": _o("--amplitude", "lateral amplitude [mm] of the quasi-linear contact "
+                    "(default 3; 0: at the centred position)", kind="amplitude", default=3.0),
     "conicity_method": _o("--conicity-method", "equivalent conicity by EN 15302 Annex B "
-                          "(Klingel, default) or Annex C (regression)",
-                          choices=("klingel", "regression"), default="klingel",
-                          metavar="{klingel,regression}"),
-    "amplitudes": _o("--amplitudes", "amplitudes [mm] of the wheelset's lateral oscillation: "
-                     "conicity: its table (default 1 2 3 4 6; a figure of every 0.1 mm up to "
-                     "flange contact is written too); sweep (with --wheel and --rail, no "
-                     "--parameter): the contact quasi-linearised at each", kind="amplitude",
+                          "(Klingel, default) or C (regression)",
+                          choices=("klingel", "regression"), default="klingel"),
+    "amplitudes": _o("--amplitudes", "lateral amplitudes [mm]: conicity's table (default 1 2 3 "
+                     "4 6); sweep: the contact quasi-linearised at each", kind="amplitude",
                      nargs="+"),
-    "roll": _flag("--roll", "the rigid wheelset touching both rails (default: the level "
-                  "wheelset of EN 15302)"),
-    "shifts": _o("--shifts", "lateral shifts [mm] at rail level of the profiles figure "
-                 "(default: 80 %% of the way to each flange contact, and 0)", kind="shift",
-                 nargs="+"),
+    "roll": _flag("--roll", "the rigid wheelset touching both rails (default: level, EN 15302)"),
+    "shifts": _o("--shifts", "lateral shifts [mm] of the profiles figure (default: 80 %% of "
+                 "the way to flange contact, and 0)", kind="shift", nargs="+"),
     # the nonlinear contact
-    "creep_law": _o("--creep-law", f"creep forces: {_LAW_WORDS} (default {CREEP_LAW}; the "
-                    "laws declared in generator/creep_laws.py)", choices=_LAWS,
-                    default=CREEP_LAW),
-    "friction": _o("--friction", f"friction coefficient mu in (0, 1] (default {FRICTION:g}; "
-                   "Polach: mu0 of its surface set unless given)", kind="friction"),
+    "creep_law": _o("--creep-law", f"creep forces: {_LAW_WORDS} (default {CREEP_LAW})",
+                    choices=_LAWS, default=CREEP_LAW),
+    "friction": _o("--friction", f"friction coefficient in (0, 1] (default {FRICTION:g}; "
+                   "Polach: its surface's mu0)", kind="friction"),
     "surface": _o("--surface", "Polach's parameter set (default dry)", choices=("dry", "wet")),
-    "contact_smoothing": _o("--contact-smoothing", "half-width [mm] of the raised-cosine "
-                            "kernel the contact table's functions are smoothed with, so that "
-                            "a branch or Newton can pass a contact-point jump; 0 to 5 mm, 0 "
-                            "the table as computed (default {default})", kind="smoothing",
-                            default=BRANCH_SMOOTHING_MM, metavar="MM"),
+    "contact_smoothing": _o("--contact-smoothing", "half-width [mm] over which the contact "
+                            "table is smoothed, to pass a contact jump; 0 to 5 (default "
+                            "{default})", kind="smoothing", default=BRANCH_SMOOTHING_MM,
+                            metavar="MM"),
     "linear": _flag("--linear", "the linear model's K(V) x = F xi"),
-    "two_point": _flag("--two-point", "two contact points per wheel, tread and flange, the "
-                       "load shared by each one's Hertz spring, the flange's forces in its "
-                       "contact plane (needs profiles)"),
+    "two_point": _flag("--two-point", "two contact points per wheel, tread and flange (needs "
+                       "profiles)"),
     # speeds
     "speed": _o("--speed", "speed [km/h] (or e.g. '22 m/s'; default {default})", kind="speed"),
     "speed_range": _o("--speed-range", "speed range [km/h] (default {default})", kind="speed",
                       nargs=2, metavar=("MIN", "MAX"), action=SpeedRange,
                       default=(5.0 * KMH, 400.0 * KMH)),
-    "threshold": _o("--threshold", "damping ratio ZETA the least damping is reported (and "
-                    "marked) below (default 0.05)", kind="damping_ratio", default=0.05,
-                    metavar="ZETA"),
+    "threshold": _o("--threshold", "report (and mark) damping below this ratio (default 0.05)",
+                    kind="damping_ratio", default=0.05, metavar="ZETA"),
     # the nonlinear critical speed
-    "nonlinear_verdict": _flag("--nonlinear", "also the nonlinear verdict: the kind of Hopf "
-                               "point and the nonlinear critical speed from the branch of "
-                               "limit cycles (the options of 'railsym bifurcation')"),
-    "branch_points": _o("--points", f"orbits on the branch, 3 to {MAX_BRANCH_POINTS} (default "
-                        "40)", type=count(3, MAX_BRANCH_POINTS, "--points"), default=40,
-                        metavar="N"),
-    "start_amplitude": _o("--start-amplitude", "leading lateral amplitude of the first orbit, "
-                          "e.g. 0.05mm (default 0.05mm)", kind="kick", default=5e-5),
-    "nonlinear_method": _o("--method", "with --nonlinear: the branch of limit cycles "
-                           "(default), fold (a ramp, then the branch from its cycle down to "
-                           "the fold: seconds), the ramp method (decelerate on a hunting "
-                           "cycle) or the excitation method (a kick at each speed)",
-                           choices=METHODS, default="branch",
-                           metavar="{" + ",".join(METHODS) + "}"),
-    "method_speeds": _o("--speeds", "ramp and fold: START END, decelerating from START to END "
-                        "(fold without it: the ramp study --nonlinear chooses, from 0.8 of "
+    "nonlinear_verdict": _flag("--nonlinear", "also the Hopf point's kind and the nonlinear "
+                               "critical speed (by --method)"),
+    "branch_points": _n("--points", "orbits on the branch (default 40)", 3, MAX_BRANCH_POINTS,
+                        default=40),
+    "start_amplitude": _o("--start-amplitude", "lateral amplitude of the first orbit (default "
+                          "0.05mm)", kind="kick", default=5e-5),
+    "nonlinear_method": _o("--method", "the branch of limit cycles (default), fold (a ramp, "
+                           "then the branch down to its fold), ramp or excitation",
+                           choices=METHODS, default="branch"),
+    "method_speeds": _o("--speeds", "ramp, fold: START END [km/h] (fold's default from 0.8 of "
                         "the Hopf speed); excitation: the speeds, or FROM TO with --step",
                         kind="speed", nargs="+", metavar="KMH"),
     "excitation_step": _o("--step", "excitation: the step of --speeds FROM TO [km/h]",
                           kind="speed"),
-    "kick": _o("--kick", "the lateral kick of the leading wheelset at t = 0, on its rails, "
-               "e.g. 1mm (default {default}; a fold search's without it: "
-               f"{_SEARCH.kick_fraction:g} of the flange clearance)", kind="kick",
-               default=KICK_M),
-    "ramp_rate": _o("--ramp-rate", "ramp and fold: the deceleration [km/h per s] (default "
-                    "{default})", kind="ramp_rate", default=RAMP_RATE / KMH),
-    "duration": _o("--duration", "simulated time [s] (excitation: of the run at each speed, "
-                   "its last third judged; default {default})", kind="duration",
-                   default=DURATION_S),
+    "kick": _o("--kick", "lateral kick of the leading wheelset at t = 0, e.g. 1mm (default "
+               f"{{default}}; a fold search's: {_SEARCH.kick_fraction:g} of the flange "
+               "clearance)", kind="kick", default=KICK_M),
+    "ramp_rate": _o("--ramp-rate", "ramp, fold: deceleration [km/h per s] (default {default})",
+                    kind="ramp_rate", default=RAMP_RATE / KMH),
+    "duration": _o("--duration", "simulated time [s] (excitation: at each speed; default "
+                   "{default})", kind="duration", default=DURATION_S),
     # sweeps and sensitivities
-    "locus_points": _o("--points", f"number of speeds, 2 to {MAX_POINTS} (default 120)",
-                       type=count(2, MAX_POINTS, "--points"), default=120, metavar="N"),
+    "locus_points": _n("--points", "number of speeds (default 120)", 2, MAX_POINTS, default=120),
     "parameters": _o("--parameters", "names or patterns of parameters (default: all)",
                      kind="pattern", nargs="+"),
-    "sensitivity_method": _o("--method", "exact: from the eigenvalue derivatives at the "
-                             "crossing (default); fd: central differences, a cross-check",
-                             choices=("exact", "fd"), default="exact", metavar="{exact,fd}"),
-    "fd_step": _o("--step", "relative step of --method fd, in (0, 0.5) (default 0.05)",
-                  kind="relative_step", default=0.05),
+    "sensitivity_method": _o("--method", "exact eigenvalue derivatives (default) or fd, "
+                             "central differences", choices=("exact", "fd"), default="exact"),
+    "fd_step": _o("--step", "relative step of --method fd (default 0.05)", kind="relative_step",
+                  default=0.05),
     "parameter": _o("--parameter", "parameter to sweep", kind="name"),
     "values": _o("--values", "values (units allowed, e.g. '5 MN/m')", kind="value", nargs="+"),
-    "percent": _o("--percent", "9 values from -X %% to +X %% of the current value",
-                  kind="percent"),
+    "percent": _o("--percent", "9 values from -X %% to +X %%", kind="percent"),
     "map": _flag("--map", "stability map over parameter x speed"),
-    "nonlinear_sweep": _flag("--nonlinear", "the nonlinear critical speed, the Hopf point and "
-                             "its kind beside the linear critical speed at each value, from "
-                             "the branch of limit cycles (the options of 'railsym "
-                             "bifurcation'); --parameter may also be friction, inclination "
-                             "or flange_back"),
-    "workers": _o("--workers", "local worker processes (or Dask workers of a local cluster; "
-                  "sweep: with --nonlinear)", type=count(1, 1024, "--workers"), default=1,
-                  metavar="N"),
-    "scheduler": _o("--scheduler", "run on a Dask cluster: its scheduler address, or 'local' "
-                    "for a LocalCluster on this machine", kind="address"),
+    "nonlinear_sweep": _flag("--nonlinear", "the nonlinear critical speed and Hopf kind beside "
+                             "the linear one; --parameter may be friction, inclination, "
+                             "flange_back"),
+    "workers": _n("--workers", "local worker processes, or a local Dask cluster's (default 1)",
+                  1, 1024, default=1),
+    "scheduler": _o("--scheduler", "a Dask scheduler's address, or 'local'", kind="address"),
     # curves
-    "curve": _o("--curve", f"a steady curve: {_CURVE} (repeatable: the worst over the curves; "
-                "sensitivity: its elasticities there instead of the critical speed's; study: "
-                "each row's curving in it as columns; report: with --tradeoff)", kind="curve",
+    "curve": _o("--curve", f"a steady curve: {_CURVE} (repeatable)", kind="curve",
                 action="append", default=[]),
-    "objective": _o("--objective", "the curving objective: the largest angle of attack, T "
-                    "gamma, |Y/Q| or |sum Y| over the axles and wheels (default T_gamma)",
-                    choices=tuple(OBJECTIVES), default="T_gamma"),
-    "cant_base": _o("--cant-base", "distance between the rails' contact points the cant is "
-                    "measured over [mm] (default by --gauge: 1500 standard, 1750 "
-                    "indian-broad; a TOML layout gives its own)", kind="millimetres",
-                    metavar="MM"),
+    "objective": _o("--objective", "the curving objective, the largest over axles and wheels "
+                    "(default T_gamma)", choices=tuple(OBJECTIVES), default="T_gamma"),
+    "cant_base": _o("--cant-base", "the base cant is measured over [mm] (default by --gauge: "
+                    "1500 standard, 1750 indian-broad)", kind="millimetres", metavar="MM"),
     "radius": _o("--radius", "curve radius [m]", kind="radius", metavar="M"),
     "radii": _o("--radii", f"radii to sweep [m], at most {MAX_CURVES}", kind="radius",
                 nargs="+", metavar="M"),
-    "cant": _o("--cant", "cant (superelevation of the outer rail) [mm]", kind="cant",
-               metavar="MM"),
-    "cant_deficiency": _o("--cant-deficiency", "cant deficiency [mm] (negative: excess): the "
-                          "cant is then the one that leaves it at each speed",
-                          kind="cant_deficiency", metavar="MM"),
+    "cant": _o("--cant", "cant of the outer rail [mm]", kind="cant", metavar="MM"),
+    "cant_deficiency": _o("--cant-deficiency", "cant deficiency [mm] (negative: excess), the "
+                          "cant following the speed", kind="cant_deficiency", metavar="MM"),
     "curve_speeds": _o("--speeds", f"speeds to sweep [km/h], at most {MAX_CURVES}",
                        kind="speed", nargs="+"),
     "direction": _o("--direction", "the curve's direction (default left)",
                     choices=("left", "right"), default="left"),
     "no_plots": _flag("--no-plots", "write no figures"),
     # tradeoff
-    "factors": _o("--vary", "a parameter (or pattern) and the factors it is scaled between, "
-                  "e.g. 'primary_longitudinal_stiffness=0.3:3x' (repeatable)",
-                  kind="factor_range", action="append", default=[]),
-    "designs": _o("--points", "designs: the sweep's points, or the Latin hypercube's "
-                  "(default 9)", type=count(2, MAX_DESIGNS, "--points"), default=9,
-                  metavar="N"),
-    "seed": _o("--seed", "seed of the random draws: Monte Carlo, the Latin hypercube, the "
-               "synthesised track (default 0)", kind="seed", default=0),
-    "nonlinear_tradeoff": _flag("--nonlinear", "the nonlinear critical speed instead of the "
-                                "linear one (needs --wheel, --rail, --gauge): the fold of the "
-                                "large stable cycles found from a ramp's cycle, as study "
-                                "--nonlinear states it, from the Hopf point in --speed-range, "
-                                "on the profiles and creep law of the curves with the table "
-                                f"smoothed over {BRANCH_SMOOTHING_MM:g} mm; seconds a design"),
+    "factors": _o("--vary", "a parameter or pattern and its factors, e.g. "
+                  "'primary_longitudinal_stiffness=0.3:3x' (repeatable)", kind="factor_range",
+                  action="append", default=[]),
+    "designs": _n("--points", "designs, a sweep's or a Latin hypercube's (default 9)", 2,
+                  MAX_DESIGNS, default=9),
+    "seed": _o("--seed", "seed of the random draws (default 0)", kind="seed", default=0),
+    "nonlinear_tradeoff": _flag("--nonlinear", "the nonlinear critical speed, as study "
+                                "--nonlinear states it (needs profiles; seconds a design)"),
     # study and calibrate
     "design": _o("--design", "Monte Carlo, grid or one-at-a-time",
-                 choices=("monte-carlo", "grid", "oat"), default="monte-carlo",
-                 metavar="{monte-carlo,grid,oat}"),
-    "vary": _o("--vary", "parameters to vary: 'primary_*=20%%' (relative) or "
-               "'conicity=0.05:0.4' (absolute, model units); repeatable", kind="variation",
-               action="append", default=[]),
-    "samples": _o("--samples", "Monte Carlo samples (default 100)",
-                  type=count(1, MAX_SAMPLES, "--samples"), default=100, metavar="N"),
-    "levels": _o("--levels", "grid / one-at-a-time levels (default 5)",
-                 type=count(2, MAX_LEVELS, "--levels"), default=5, metavar="N"),
-    "chunk": _o("--chunk", f"rows per written chunk (default {LINEAR_CHUNK}; with --nonlinear, "
-                f"whose rows take seconds each, the workers but at least {NONLINEAR_CHUNK})",
-                type=count(1, MAX_CHUNK, "--chunk"), metavar="N"),
-    "format": _o("--format", "tables as CSV or Parquet (needs pyarrow: pip install "
-                 "'railsym[parquet]'): study's DIR/study.parquet folder of typed columns, "
-                 "simulate's time histories", choices=("csv", "parquet"), default="csv",
-                 metavar="{csv,parquet}"),
+                 choices=("monte-carlo", "grid", "oat"), default="monte-carlo"),
+    "vary": _o("--vary", "parameters to vary: 'primary_*=20%%' or 'conicity=0.05:0.4' "
+               "(repeatable)", kind="variation", action="append", default=[]),
+    "samples": _n("--samples", "Monte Carlo samples (default 100)", 1, MAX_SAMPLES, default=100),
+    "levels": _n("--levels", "grid or one-at-a-time levels (default 5)", 2, MAX_LEVELS,
+                 default=5),
+    "chunk": _n("--chunk", f"rows per written chunk (default {LINEAR_CHUNK}; --nonlinear: "
+                f"the workers, at least {NONLINEAR_CHUNK})", 1, MAX_CHUNK),
+    "format": _o("--format", "tables as CSV or Parquet (needs pyarrow)",
+                 choices=("csv", "parquet"), default="csv"),
     "nonlinear_rows": _flag("--nonlinear", "each row's nonlinear critical speed on the "
-                            "profiles (--wheel, --rail, --gauge), beside its linear critical "
-                            "speed and Hopf point: the fold of the large stable cycles, found "
-                            "from a ramp's cycle (as critical-speed --nonlinear --method "
-                            "fold); seconds a row"),
-    "calibration": _o("--calibration", "calibration file or bundled name, e.g. sharma2013 (the "
-                      "earlier bounds) or sharma2013_all (default: "
+                            "profiles, the fold from a ramp's cycle (seconds a row)"),
+    "calibration": _o("--calibration", "calibration file or bundled name (default "
                       f"{DEFAULT_CALIBRATION})", kind="calibration"),
-    "fit_samples": _o("--samples", "random points of the bounds box ranked before the local "
-                      "fits (default 12)", type=count(0, MAX_FIT_SAMPLES, "--samples"),
-                      default=12, metavar="N"),
-    "starts": _o("--starts", "local fits: from the base and the best samples (default 2)",
-                 type=count(1, MAX_STARTS, "--starts"), default=2, metavar="N"),
-    "conflicts": _flag("--conflicts", "when targets stay unmet, search the smallest subsets "
-                       "that fail together"),
-    "conflict_size": _o("--conflict-size", "with --conflicts: the largest subset tried "
-                        "(default 2; each size more multiplies the fits)",
-                        type=count(1, MAX_CONFLICT_SIZE, "--conflict-size"), default=2,
-                        metavar="K"),
+    "fit_samples": _n("--samples", "random points of the bounds ranked before the fits "
+                      "(default 12)", 0, MAX_FIT_SAMPLES, default=12),
+    "starts": _n("--starts", "local fits, from the base and the best samples (default 2)", 1,
+                 MAX_STARTS, default=2),
+    "conflicts": _flag("--conflicts", "where targets stay unmet, the smallest subsets that "
+                       "fail together"),
+    "conflict_size": _n("--conflict-size", "the largest subset --conflicts tries (default 2)",
+                        1, MAX_CONFLICT_SIZE, default=2, metavar="K"),
     # ride
-    "ride_speeds": _o("--speeds", "ride indices against speed from MIN to MAX [km/h] (with "
-                      "--step)", kind="speed", nargs=2, metavar=("MIN", "MAX")),
+    "ride_speeds": _o("--speeds", "ride against speed, MIN to MAX [km/h] by --step",
+                      kind="speed", nargs=2, metavar=("MIN", "MAX")),
     "ride_step": _o("--step", "speed step of --speeds [km/h] (10)", kind="speed",
                     default=10 * KMH),
-    "track": _o("--track", "irregularity spectrum: fra-1 ... fra-6, erri-low, erri-high, or a "
-                "spectrum CSV of wavenumber and PSD columns (railsym.ride_quality.spectra; "
-                "ride and report: default fra-4, report 'none' for no ride section)",
-                kind="track", default="fra-4"),
-    "ride_points": _o("--points", "car-body points [m] (x forward of the vehicle centre, y "
-                      "left, z above rail); default: floor centre and over each bogie centre",
-                      kind="point", nargs="+", default=[]),
+    "track": _o("--track", "irregularity spectrum: fra-1 ... fra-6, erri-low, erri-high or a "
+                "CSV of wavenumber and PSD (ride, report: default fra-4; report none: no "
+                "ride)", kind="track", default="fra-4"),
+    "ride_points": _o("--points", "car-body points [m], NAME=x,y,z (default: the floor over "
+                      "the centre and each bogie)", kind="point", nargs="+", default=[]),
     "floor_height": _o("--floor-height", "height of the default points above rail [m] "
-                       "(default: car-body c.g.)", kind="height"),
+                       "(default: the car body's c.g.)", kind="height"),
     "band": _o("--band", f"frequency band [Hz] (default {DEFAULT_BAND_HZ[0]:g} "
                f"{DEFAULT_BAND_HZ[1]:g})", kind="frequency", nargs=2,
                default=tuple(DEFAULT_BAND_HZ), metavar=("LOW", "HIGH")),
-    "frequencies": _o("--frequencies", "frequencies in the band, log-spaced (default "
-                      f"{DEFAULT_FREQUENCIES})", type=count(2, MAX_FREQUENCIES, "--frequencies"),
-                      default=DEFAULT_FREQUENCIES, metavar="N"),
+    "frequencies": _n("--frequencies", f"frequencies in the band (default "
+                      f"{DEFAULT_FREQUENCIES})", 2, MAX_FREQUENCIES,
+                      default=DEFAULT_FREQUENCIES),
     # simulate
-    "run_speeds": _o("--speed", f"speed [km/h] (default 80); several speeds (at most "
-                     f"{MAX_RUNS}) run one after the other, each into its own folder "
-                     "<speed>_km_h under --output, with one line each in the printed summary",
-                     kind="speed", nargs="+"),
-    "ramp": _o("--ramp", "speed changing linearly from START to END over the run [km/h]",
-               kind="speed", nargs=2, metavar=("START", "END")),
-    "track_record": _o("--track-record", "a measured record: CSV with distance and alignment, "
-                       "cross_level, vertical, gauge columns, each with its unit (m or mm), "
-                       "e.g. distance_m,alignment_mm,...", kind="file"),
-    "layout": _o("--layout", "a track layout to run over (railsym.curving.layout: CSV points "
-                 "with --cant-base, or TOML segments); the vehicle starts with its rearmost "
-                 "axle on the first point", kind="file"),
-    "curve_radius": _o("--curve", f"run through one curve of radius R [m]: {STRAIGHT_M:g} m "
-                       "straight, transition, the curve (as long as the run needs), "
-                       f"transition, {STRAIGHT_M:g} m straight; with --cant", kind="radius",
-                       metavar="R"),
+    "run_speeds": _o("--speed", f"speed [km/h] (default 80); up to {MAX_RUNS}, each run into "
+                     "its own folder", kind="speed", nargs="+"),
+    "ramp": _o("--ramp", "speed from START to END over the run [km/h]", kind="speed", nargs=2,
+               metavar=("START", "END")),
+    "track_record": _o("--track-record", "a measured record: CSV of distance and alignment, "
+                       "cross_level, vertical, gauge with units", kind="file"),
+    "layout": _o("--layout", "a track layout (CSV points with --cant-base, or TOML segments)",
+                 kind="file"),
+    "curve_radius": _o("--curve", f"one curve of radius R [m] between {STRAIGHT_M:g} m "
+                       "straights; with --cant", kind="radius", metavar="R"),
     "transition": _o("--transition", f"the curve's transitions [m] (default {TRANSITION_M:g})",
                      kind="transition", metavar="M"),
-    "integrator": _o("--method", "integrator: the compiled Dormand-Prince loop, or scipy's "
-                     "explicit RK45/DOP853 or stiff Radau/BDF with the exact Jacobian on the "
-                     "NumPy right-hand side", choices=("dopri5", "RK45", "DOP853", "Radau",
-                     "BDF"), default="dopri5"),
+    "integrator": _o("--method", "integrator: the compiled dopri5 loop, or scipy's RK45, "
+                     "DOP853, Radau, BDF", choices=("dopri5", "RK45", "DOP853", "Radau", "BDF"),
+                     default="dopri5"),
     "tolerance": _o("--tolerance", "relative tolerance (1e-6)", kind="tolerance", default=1e-6),
     "sample_rate": _o("--sample-rate", "samples per second of the time histories (200)",
                       kind="sample_rate", default=200.0),
-    "window": _o("--window", "the last seconds over which lateral_amplitude_mm is taken (1)",
-                 type=count(1, 3600, "--window"), default=1, metavar="S"),
-    "instability_frequency": _o("--instability-frequency", "f0 [Hz] of the EN 14363 stability "
-                                "assessment's band-pass f0 +/- 2 Hz (default: the dominant "
-                                "frequency of the run's sum Y)", kind="frequency"),
-    "nonlinear_critical_speed": _flag("--nonlinear-critical-speed", "also find the nonlinear "
-                                      "critical speed on the profiles (the fold from a ramp's "
-                                      "cycle, seconds to a minute) and say of each run whether "
-                                      "a stable hunting cycle exists at its speed: a kick that "
-                                      "dies out there is a verdict on that kick only"),
-    "view_run": _flag("--view", "also write simulation.html: the run played back in the "
-                      "vehicle viewer (one self-contained page: time slider, contact forces "
-                      "as bars on each wheel)"),
+    "window": _n("--window", "the last seconds the amplitude is taken over (1)", 1, 3600,
+                 default=1, metavar="S"),
+    "instability_frequency": _o("--instability-frequency", "f0 [Hz] of the EN 14363 band-pass "
+                                "(default: the run's dominant one)", kind="frequency"),
+    "nonlinear_critical_speed": _flag("--nonlinear-critical-speed", "also the nonlinear "
+                                      "critical speed and whether a stable hunting cycle "
+                                      "exists at each speed (a kick that dies out is a "
+                                      "verdict on that kick only)"),
+    "view_run": _flag("--view", "also simulation.html, the run in the vehicle viewer"),
     # modes, params
-    "mode_sensitivity": _flag("--sensitivity", "also how each mode moves with every parameter "
-                              "(exact derivatives)"),
-    "shapes": _flag("--shapes", "with --json: each mode's shape (amplitude and phase of every "
-                    "coordinate)"),
-    "template": _flag("--template", "a skeleton of every parameter the model needs (TOML; "
-                      "with --json, JSON)"),
+    "mode_sensitivity": _flag("--sensitivity", "also how each mode moves with every "
+                              "parameter"),
+    "shapes": _flag("--shapes", "with --json: each mode's shape"),
+    "template": _flag("--template", "a skeleton of every parameter the model needs"),
     # view
-    "view_speeds": _o("--speeds", f"speeds of the speed slider [km/h] (at most "
-                      f"{MAX_VIEW_SPEEDS}; --speed is added)", kind="speed", nargs="+",
-                      metavar="KMH"),
-    "slider_range": _o("--speed-range", "speeds of the slider from MIN to MAX [km/h] "
-                       "(--points of them; --speed is added)", kind="speed", nargs=2,
-                       metavar=("MIN", "MAX"), action=SpeedRange),
-    "view_points": _o("--points", "speeds in --speed-range (default 10)",
-                      type=count(2, MAX_VIEW_SPEEDS, "--points"), default=10, metavar="N"),
-    "page": _o("--output", "the page to write (default railsym-out/modes.html; its folder is "
-               "created)", kind="page", default="railsym-out/modes.html"),
+    "view_speeds": _o("--speeds", f"speeds of the slider [km/h] (at most {MAX_VIEW_SPEEDS}; "
+                      "--speed is added)", kind="speed", nargs="+", metavar="KMH"),
+    "slider_range": _o("--speed-range", "the slider's speeds, MIN to MAX [km/h] (--points of "
+                       "them)", kind="speed", nargs=2, metavar=("MIN", "MAX"),
+                       action=SpeedRange),
+    "view_points": _n("--points", "speeds in --speed-range (default 10)", 2, MAX_VIEW_SPEEDS,
+                      default=10),
+    "page": _o("--output", "the page to write (default railsym-out/modes.html)", kind="page",
+               default="railsym-out/modes.html"),
     # report
-    "no_sensitivity": _flag("--no-sensitivity", "skip the sensitivity ranking (the slowest "
-                            "part)"),
-    "published": _o("--published", "calibration whose published figures the report compares "
-                    "with (file or bundled name, e.g. sharma2013_all; default: the model's "
-                    "first bundled one)", kind="calibration"),
-    "simulate_section": _o("--simulate", "add a nonlinear simulation section: at each of these "
-                           "speeds [km/h], railsym simulate's default run (a "
-                           f"{KICK_M * 1e3:g} mm kick, {DURATION_S:g} s, {CREEP_LAW} creep at "
-                           f"mu = {FRICTION:g}, the linear model's cone); at most {MAX_RUNS} "
-                           "speeds", kind="speed", nargs="+", default=[], metavar="KMH"),
-    "nonlinear_section": _flag("--nonlinear", "add a nonlinear critical speed section (with "
-                               "--wheel/--rail): the Hopf point of the nonlinear vehicle and "
-                               "its kind, a ramp, and the fold of the large stable cycles "
-                               "from the ramp's cycle (Shen-Hedrick-Elkins at mu = 0.4 and "
-                               "0.2, the table smoothed over 0.1 mm; about 30 s on icf37)"),
-    "curving_section": _flag("--curving", "add a steady curving section (with --wheel/--rail): "
-                             "the equilibrium on left curves of 3000-250 m with 100 mm cant at "
-                             "80 km/h (railsym curving's defaults; a few seconds)"),
-    "tradeoff_section": _o("--tradeoff", "add a stability-curving trade-off section (with "
-                           "--wheel/--rail and --curve): the linear critical speed over "
-                           "--speed-range against the largest T gamma in the curves over "
-                           "designs scaling this parameter (or pattern) between the factors, "
-                           "e.g. 'primary_longitudinal_stiffness=0.3:3x' (repeatable: a Latin "
-                           "hypercube refined about its front), its Pareto front and where the "
-                           "current set lies (railsym tradeoff's defaults: 9 designs and the "
-                           "current set, railsym curving's contact; seconds with one "
-                           "parameter)", kind="factor_range", action="append", default=[]),
-    "output": _o("--output", "folder for the files written (default ./railsym-out; created "
-                 "when the first file is written)", kind="folder", default="railsym-out"),
+    "no_sensitivity": _flag("--no-sensitivity", "skip the sensitivity ranking (the slowest)"),
+    "published": _o("--published", "calibration whose published figures are compared (default: "
+                    "the model's first)", kind="calibration"),
+    "simulate_section": _o("--simulate", f"a simulation section: at each speed [km/h] (at "
+                           f"most {MAX_RUNS}) a {KICK_M * 1e3:g} mm kick, {DURATION_S:g} s, "
+                           f"{CREEP_LAW} creep at mu = {FRICTION:g} on the model's cone",
+                           kind="speed", nargs="+", default=[], metavar="KMH"),
+    "nonlinear_section": _flag("--nonlinear", "a nonlinear critical speed section (with "
+                               "profiles; about 30 s on icf37)"),
+    "curving_section": _flag("--curving", "a steady curving section (with profiles)"),
+    "tradeoff_section": _o("--tradeoff", "a stability-curving trade-off section over this "
+                           "parameter's factors, e.g. 'primary_longitudinal_stiffness=0.3:3x' "
+                           "(with profiles and --curve; repeatable)", kind="factor_range",
+                           action="append", default=[]),
+    "output": _o("--output", "folder for the files written (default ./railsym-out)",
+                 kind="folder", default="railsym-out"),
 }  # fmt: skip
 
 #: Options that go together, by name.
