@@ -323,6 +323,7 @@ GROUPS = {
     "methods": "nonlinear_method method_speeds excitation_step kick ramp_rate duration",
     "curving_contact": "creep contact_smoothing linear two_point",
     "fold_search": "kick ramp_rate",
+    "curving_objective": "objective cant_base creep contact_smoothing",
     "where_rows_run": "workers scheduler",
 }
 
@@ -335,6 +336,15 @@ _SHOWN = {
     "speed": lambda v: "80" if v is None else f"{v / KMH:g}",
     "kick": lambda v: "none" if v is None else f"{v * 1e3:g}mm",
 }
+
+
+def flags(names):
+    """The flags of the options `names` (names of OPTIONS and GROUPS apart by spaces), in
+    order: what a command refuses as a whole ('has no effect without --nonlinear')."""
+    found = []
+    for name in names.split():
+        found += flags(GROUPS[name]) if name in GROUPS else [OPTIONS[name].flag]
+    return tuple(found)
 
 
 def declare(parser, names, **defaults):

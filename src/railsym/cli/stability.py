@@ -24,6 +24,7 @@ from .nonlinear import (
     setup,
 )
 from .options import KINDS, refuse_unused
+from .registry import flags
 
 
 def register(command):
@@ -49,8 +50,7 @@ def register(command):
         "(ranked table, CSV, tornado plot), or with --curve of a curving objective "
         "(exact, by the implicit-function theorem on the steady state)",
         cmd_sensitivity,
-        "analysis speed_range parameters sensitivity_method fd_step curve objective cant_base "
-        "creep contact_smoothing output",
+        "analysis speed_range parameters sensitivity_method fd_step curve curving_objective output",
         contact_smoothing=CURVING_SMOOTHING_MM,
     )
     command(
@@ -68,11 +68,8 @@ def register(command):
 
 #: Options of the branch and the nonlinear contact (critical-speed and sweep --nonlinear),
 #: of critical-speed --nonlinear's methods, and of a curving sensitivity's.
-BRANCH_OPTIONS = ("--creep-law", "--friction", "--surface", "--points", "--start-amplitude",
-                  "--contact-smoothing")  # fmt: skip
-METHOD_OPTIONS = ("--method", "--speeds", "--step", "--kick", "--ramp-rate", "--duration")
-CURVING_OPTIONS = ("--objective", "--cant-base", "--creep-law", "--friction", "--surface",
-                   "--contact-smoothing")  # fmt: skip
+BRANCH_OPTIONS, METHOD_OPTIONS = flags("branch"), flags("methods")
+CURVING_OPTIONS = flags("curving_objective")
 
 
 def cmd_critical_speed(args):

@@ -7,7 +7,7 @@ from ..studies.study import LINEAR_CHUNK, NONLINEAR_CHUNK
 from .common import dry_run, load_vehicle, output_folder, refuse, show, steady_curves
 from .nonlinear import base_vehicle, fold_search, nonlinear_contact, require_profiles
 from .options import given, refuse_unused
-from .registry import FOLD_SEARCH_DEFAULTS, namespace_with
+from .registry import FOLD_SEARCH_DEFAULTS, flags, namespace_with
 
 
 def register(command):
@@ -33,9 +33,8 @@ def register(command):
 
 #: The options of study --nonlinear (refused without it), and those of them a linear
 #: study's --curve columns take (their contact's).
-NONLINEAR_STUDY_OPTIONS = ("--creep-law", "--friction", "--surface", "--contact-smoothing",
-                           "--kick", "--ramp-rate")  # fmt: skip
-CURVING_OPTIONS = ("--creep-law", "--friction", "--surface", "--contact-smoothing")
+NONLINEAR_STUDY_OPTIONS = flags("creep contact_smoothing fold_search")
+CURVING_OPTIONS = flags("creep contact_smoothing")
 
 
 def cmd_study(args):
