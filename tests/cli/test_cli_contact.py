@@ -222,7 +222,7 @@ def test_bad_profiles_one_line_exit_2_nothing_written(
         ("critical-speed", [], "--gauge is needed"),
         ("critical-speed", ["--gauge", "1435", "--flange-back", "1430"], "--flange-back 1430 mm"),
         ("critical-speed", ["--gauge", "wide"], "--gauge"),
-        ("critical-speed", ["--gauge", "1435", "--inclination", "1:5"], "at most 1:10"),
+        ("critical-speed", ["--gauge", "1435", "--inclination", "1:5"], "is not a rail cant"),
         ("critical-speed", ["--gauge", "1435", "--amplitude", "-1"], "[0, 20]"),
         # a micrometre at least: 1e-300 mm underflowed the regression's A^3 (a warning line)
         ("critical-speed", ["--gauge", "1435", "--amplitude", "1e-300"], "below 0.001 mm"),
@@ -472,7 +472,7 @@ def test_every_command_with_profiles_takes_each_wheel_apart():
         (["conicity", *E1, "--rolling-radius-right", "430"],
          "--rolling-radius-right 430 mm differs from the left wheel's 460 mm"),
         (["conicity", *E1, "--rolling-radius", "100"],
-         "rolling radius must be in [150, 800] mm, got 100"),
+         "--rolling-radius 100 mm is not a wheel rolling radius"),
     ],
 )  # fmt: skip
 def test_the_nonlinear_vehicle_refuses_one_wheel_unlike_the_other(

@@ -16,7 +16,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..contact.track import GAUGE_RANGE_MM, MAX_INCLINATION, ROLLING_RADIUS_RANGE_MM
+from ..contact.geometry import MAX_SHIFT_MM
 from ..curving.curve import MAX_CANT_DEFICIENCY_MM
 from ..curving.layout import MAX_CANT_MM
 from ..errors import InputError, RailsymError
@@ -113,6 +113,7 @@ def bounded(low, high, what, *, unit="", closed="()", metavar=None):
 
 
 _METAVARS = {"mm": "MM", "s": "S", "m": "M", "Hz": "HZ", "%": "PERCENT"}
+_MILLIMETRES = bounded(0.0, math.inf, "gauge", unit="mm")
 
 
 def _speed(text):
@@ -257,18 +258,16 @@ def _profile(text):
 
 
 def _gauge(text):
-    """'standard' (1435 mm), 'indian-broad' (1676), 'metre' (1000) or a gauge in mm."""
+    """'standard' (1435 mm), 'indian-broad' (1676), 'metre' (1000) or a gauge in mm (its
+    domain the track's, checked when it is built: contact.track.Track)."""
     from ..contact.track import GAUGES
 
     t = text.strip()
-    return t.lower() if t.lower() in GAUGES else _GAUGE_MM.read(t)
-
-
-_GAUGE_MM = bounded(*GAUGE_RANGE_MM, "gauge", unit="mm", closed="[]")
+    return t.lower() if t.lower() in GAUGES else _MILLIMETRES.read(t)
 
 
 def _inclination(text):
-    """'1:40', '1:20', 'none' or the tangent of the rail cant, at most 0.1."""
+    """'1:40', '1:20', 'none' or the tangent of the rail cant (its domain the track's)."""
     from ..contact.errors import ContactError
     from ..contact.profiles import parse_inclination
 
@@ -276,8 +275,8 @@ def _inclination(text):
         value = parse_inclination(text)
     except ContactError as exc:
         raise ValueError(exc.worded(f"--inclination {text.strip()}")) from None
-    if not (math.isfinite(value) and abs(value) <= MAX_INCLINATION):
-        raise ValueError(f"--inclination {text!r}: a rail cant is at most 1:10 (0.1)")
+    if not math.isfinite(value):
+        raise ValueError(f"--inclination {text!r} must be finite")
     return value
 
 
@@ -372,10 +371,10 @@ KINDS = {
     "profile": Kind("profile", _profile, "PROFILE"),
     "gauge": Kind("gauge", _gauge, "GAUGE", "mm"),
     "inclination": Kind("inclination", _inclination, "1:N"),
-    "amplitude": bounded(0.0, 20.0, "amplitude", unit="mm", closed="[]"),
-    "flange_back": bounded(400.0, 2000.0, "flange-back distance", unit="mm", closed="[]"),
-    "rolling_radius": bounded(*ROLLING_RADIUS_RANGE_MM, "rolling radius", unit="mm", closed="[]"),
-    "shift": bounded(-20.0, 20.0, "lateral shift", unit="mm", closed="[]"),
+    "amplitude": bounded(0.0, MAX_SHIFT_MM, "amplitude", unit="mm", closed="[]"),
+    "flange_back": bounded(0.0, math.inf, "flange-back distance", unit="mm"),
+    "rolling_radius": bounded(0.0, math.inf, "rolling radius", unit="mm"),
+    "shift": bounded(-MAX_SHIFT_MM, MAX_SHIFT_MM, "lateral shift", unit="mm", closed="[]"),
     "kick": Kind("kick", _kick, "LENGTH", "mm"),
     "duration": bounded(0.0, MAX_DURATION_S, "duration", unit="s", closed="(]"),
     "friction": bounded(0.0, 1.0, "friction coefficient", closed="(]", metavar="MU"),
