@@ -65,7 +65,7 @@ def test_ride_command(tmp_path, capsys):
     "args, message",
     [
         (["--track", "fra-9"], "unknown track 'fra-9'"),
-        (["--points", "seat=1,2"], "--points: 'seat=1,2': expected NAME=x,y,z"),
+        (["--points", "seat=1,2"], "--points: point 'seat=1,2': expected NAME=x,y,z"),
         (["--band", "5", "1"], "frequency band must be 0 < low < high"),
         (["--speeds", "100", "50"], "--speeds: MIN must be below MAX"),
     ],

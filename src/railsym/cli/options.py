@@ -23,6 +23,8 @@ from ..errors import InputError, RailsymError
 from ..nonlinear.geometry import MAX_SMOOTHING_M
 from ..nonlinear.inputs import MAX_DURATION_S, MAX_KICK_M
 from ..nonlinear.simulate import MAX_SAMPLE_RATE_HZ
+from ..present.output import check_folder, check_page
+from ..ride_quality.response import parse_point
 from ..units import KMH, check_speed_range, parse_speed
 
 #: Bounds that keep time and memory sane: a count beyond them is a typing mistake.
@@ -186,52 +188,11 @@ def _name_or_file(what, suffix):
     return read
 
 
-def _folder(text):
-    """A folder to write into: it may not exist yet, but it must be creatable there."""
-    if not text.strip():
-        raise ValueError("--output is empty: give a folder for the files written")
-    path = Path(text)
-    try:
-        if path.exists() and not path.is_dir():
-            raise ValueError(f"{text} is a file, not a folder")
-        probe = path
-        while not probe.exists():
-            probe = probe.parent
-    except OSError:  # a name too long for a path
-        raise ValueError(f"cannot write to output folder {text}: not a path here") from None
-    if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK):
-        raise ValueError(f"cannot write to output folder {text} ({probe} is not writable)")
-    return text
-
-
-def _page(text):
-    """An HTML file to write: named .html, not a folder, in a folder that can be created."""
-    if not text.strip():
-        raise ValueError("--output is empty: give the page to write, e.g. modes.html")
-    path = Path(text)
-    if path.is_dir():
-        raise ValueError(f"{text} is a folder: give the page in it, e.g. {text}/modes.html")
-    if path.suffix.lower() not in (".html", ".htm"):
-        raise ValueError(f"--output {text!r}: the page is an HTML file, name it e.g. modes.html")
-    _folder(str(path.parent))
-    return text
-
-
 def _address(text):
     t = text.strip()
     if t == "local" or re.fullmatch(r"(tcp://|tls://)?[A-Za-z0-9_.\-\[\]:]+:\d{1,5}", t):
         return t
     raise ValueError(f"{text!r}: expected 'local' or a scheduler address such as tcp://host:8786")
-
-
-def _point(text):
-    name, sep, rest = text.partition("=")
-    parts = rest.split(",")
-    if not sep or not name.strip() or len(parts) != 3:
-        raise ValueError(f"{text!r}: expected NAME=x,y,z in metres, e.g. 'seat=5.0,1.0,1.8'")
-    for part in parts:
-        _number(part, f"--points {name.strip()}")
-    return text
 
 
 def _profile(text):
@@ -363,10 +324,10 @@ KINDS = {
     "parameter_set": Kind("parameter set", _name_or_file("--params", ".toml"), "FILE"),
     "calibration": Kind("calibration", _name_or_file("--calibration", ".toml"), "NAME"),
     "track": Kind("track", _name_or_file("--track", ".csv"), "TRACK"),
-    "folder": Kind("folder", _folder, "DIR"),
-    "page": Kind("HTML file", _page, "FILE"),
+    "folder": Kind("folder", check_folder, "DIR"),
+    "page": Kind("HTML file", check_page, "FILE"),
     "address": Kind("address", _address, "ADDRESS"),
-    "point": Kind("point", _point, "NAME=X,Y,Z"),
+    "point": Kind("point", parse_point, "NAME=X,Y,Z"),
     "value": Kind("value", lambda t: t if t.strip() else _number(t, "value"), "VALUE"),
     "profile": Kind("profile", _profile, "PROFILE"),
     "gauge": Kind("gauge", _gauge, "GAUGE", "mm"),

@@ -43,7 +43,7 @@ def _checked(args, vehicle):
     track = response.spectrum(args.track)
     response.frequencies(band=args.band, count=args.frequencies)
     response.layout(vehicle)  # a model without track inputs or car body says so now
-    points = [response.parse_point(t) for t in args.points] or None
+    points = args.points or None  # FloorPoints (the kind reads them)
     response.check_points(vehicle, points or response.default_points(
         vehicle, floor_height=args.floor_height))  # fmt: skip
     return track, dict(points=points, band=args.band, count=args.frequencies,

@@ -5,13 +5,46 @@ that looks complete."""
 from __future__ import annotations
 
 import io
+import os
 import tempfile
 from pathlib import Path
 
-from ..errors import RailsymError
+from ..errors import InputError, RailsymError
 from ..files import write_atomically
 
 DEFAULT = "railsym-out"
+
+
+def check_folder(text) -> str:
+    """A folder to write into, checked before anything runs: it may not exist yet, but it
+    must be creatable where it would be (InputError otherwise)."""
+    if not str(text).strip():
+        raise InputError("--output is empty: give a folder for the files written")
+    path = Path(text)
+    try:
+        if path.exists() and not path.is_dir():
+            raise InputError(f"{text} is a file, not a folder")
+        probe = path
+        while not probe.exists():
+            probe = probe.parent
+    except OSError:  # a name too long for a path
+        raise InputError(f"cannot write to output folder {text}: not a path here") from None
+    if not probe.is_dir() or not os.access(probe, os.W_OK | os.X_OK):
+        raise InputError(f"cannot write to output folder {text} ({probe} is not writable)")
+    return str(text)
+
+
+def check_page(text) -> str:
+    """An HTML page to write: named .html, not a folder, in a folder check_folder takes."""
+    if not str(text).strip():
+        raise InputError("--output is empty: give the page to write, e.g. modes.html")
+    path = Path(text)
+    if path.is_dir():
+        raise InputError(f"{text} is a folder: give the page in it, e.g. {text}/modes.html")
+    if path.suffix.lower() not in (".html", ".htm"):
+        raise InputError(f"--output {text!r}: the page is an HTML file, name it e.g. modes.html")
+    check_folder(str(path.parent))
+    return str(text)
 
 
 class OutputFolder:

@@ -62,10 +62,10 @@ def parse_point(text) -> FloorPoint:
         x, y, z = (float(v) for v in parts)
     except ValueError:
         raise InputError(
-            f"--points '{text}': expected NAME=x,y,z in metres, e.g. 'seat=5.0,1.0,1.8'"
+            f"point '{text}': expected NAME=x,y,z in metres, e.g. 'seat=5.0,1.0,1.8'"
         ) from None
     if not all(math.isfinite(v) for v in (x, y, z)):
-        raise InputError(f"--points '{text}': coordinates must be finite")
+        raise InputError(f"point '{text}': coordinates must be finite")
     return FloorPoint(name.strip(), x, y, z)
 
 
