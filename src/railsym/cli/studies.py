@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from ..curving.steady import CONTACT_SMOOTHING_MM
-from ..studies.study import LINEAR_CHUNK, NONLINEAR_CHUNK
 from .common import dry_run, load_vehicle, output_folder, refuse, show, steady_curves
 from .nonlinear import base_vehicle, fold_search, nonlinear_contact, require_profiles
 from .options import given, refuse_unused
@@ -57,11 +56,8 @@ def cmd_study(args):
     study.check_table_format(args.format)
     if dry_run(args):
         return 0
-    chunk = args.chunk
-    if chunk is None:
-        chunk = max(NONLINEAR_CHUNK, args.workers) if args.nonlinear else LINEAR_CHUNK
     with bar(len(plan.rows), "study", quiet=args.quiet) as advance:
-        path, done = study.run(vehicle, plan, args.output, evaluate=evaluate, chunk=chunk,
+        path, done = study.run(vehicle, plan, args.output, evaluate=evaluate, chunk=args.chunk,
                                progress=advance, workers=args.workers, scheduler=args.scheduler,
                                table=args.format)  # fmt: skip
     least = study.lowest(path, evaluate)

@@ -49,6 +49,10 @@ class CurvingRows:
         return self.base.speed_column
 
     @property
+    def chunk(self):
+        return self.base.chunk
+
+    @property
     def speed_range(self):
         return self.base.speed_range
 

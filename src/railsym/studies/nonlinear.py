@@ -32,6 +32,7 @@ from ..linear.sensitivity import Sweep
 from ..nonlinear.system import Contact
 from ..vehicle.generated import load_model
 from ..vehicle.vehicle import Vehicle
+from .study import NONLINEAR_CHUNK
 from .tables import Column
 
 #: Quantities of the contact rather than of the model, with their units.
@@ -230,6 +231,7 @@ class FoldRows:
     how: Search = field(default_factory=Search)
     columns: ClassVar = FOLD_COLUMNS
     speed_column: ClassVar = "nonlinear_critical_speed_km_h"
+    chunk: ClassVar = NONLINEAR_CHUNK  # rows take seconds each: a few a chunk
 
     def key(self) -> dict:
         """What fixes the rows beyond the design (in the study's digest): the settings,

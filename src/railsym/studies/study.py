@@ -36,7 +36,7 @@ from .tables import FORMATS, LINEAR_COLUMNS, open_table, read_column, require_py
 #: A design larger than this is refused: its size is a typing mistake, not a study.
 MAX_ROWS = 1_000_000
 #: Rows per written chunk of a study, and the least of a nonlinear one.
-LINEAR_CHUNK, NONLINEAR_CHUNK = 50, 4
+LINEAR_CHUNK, NONLINEAR_CHUNK = 50, 4  # rows a written chunk: LinearRows's, FoldRows's
 
 
 @dataclass
@@ -164,6 +164,7 @@ class LinearRows:
     speed_range: tuple = SPEED_RANGE
     columns: ClassVar = LINEAR_COLUMNS
     speed_column: ClassVar = "linear_critical_speed_km_h"
+    chunk: ClassVar = LINEAR_CHUNK  # rows per written chunk by default
 
     def key(self):
         """What fixes a row beyond the design (None: nothing, so old studies resume)."""
@@ -270,7 +271,7 @@ def run(
     folder: Path,
     *,
     evaluate=LinearRows(),
-    chunk=50,
+    chunk=None,
     progress=None,
     workers=None,
     scheduler=None,
@@ -281,8 +282,11 @@ def run(
     is `evaluate(vehicle, row)`: LinearRows, or studies.nonlinear.FoldRows.
 
     Rows run serially, in `workers` local processes, or on a Dask cluster: `scheduler` is
-    its address, or "local" for a dask.distributed LocalCluster on this machine."""
+    its address, or "local" for a dask.distributed LocalCluster on this machine. Rows
+    are written `chunk` at a time, by default the rows' own (`evaluate.chunk`) but at
+    least one a worker."""
     folder = Path(folder)
+    chunk = max(evaluate.chunk, workers or 1) if chunk is None else chunk
     meta_path = folder / "study.json"
     low, high = evaluate.speed_range
     meta = {
