@@ -22,7 +22,7 @@ def cmd_models(args):
     if dry_run(args):
         return 0
     rows = model_list()
-    return print_json(rows) if args.json else print(model_list_text(rows))
+    return show(args, rows, model_list_text(rows))
 
 
 def cmd_modes(args):
@@ -71,7 +71,7 @@ def cmd_params(args):
         if dry_run(args):
             return 0
         found = listing.needed(model)
-        return print_json(found) if args.json else print(listing.needed_text(found))
+        return show(args, found, listing.needed_text(found))
     vehicle = load_vehicle(args)
     if dry_run(args):
         return 0

@@ -8,12 +8,11 @@ knife-edge rail, so that the two routes can be compared on the same vehicle.
 
 from __future__ import annotations
 
-import json
 import sys
 
 from ..curving.dynamic import TRANSITION_M
 from ..units import KMH
-from .common import cant_base_of, dry_run, output_folder, refuse
+from .common import cant_base_of, dry_run, output_folder, refuse, show
 from .nonlinear import base_vehicle, check_two_point, nonlinear_contact
 from .options import MAX_RUNS, refuse_unused
 
@@ -150,12 +149,11 @@ def cmd_simulate(args):
                             frequency_hz=args.instability_frequency)  # fmt: skip
         runs.append((sim, summary))
     summaries = [summary for _, summary in runs]
-    if args.json:
-        print(json.dumps({"runs": summaries} if len(runs) > 1 else summaries[0], indent=1))
-    elif len(runs) > 1:
-        print(speeds_text(summaries))
+    if len(runs) > 1:
+        show(args, {"runs": summaries}, speeds_text(summaries), contact=False)
     else:
-        print(summary_text(summaries[0], seconds=runs[0][0].stats["seconds"]))
+        text = summary_text(summaries[0], seconds=runs[0][0].stats["seconds"])
+        show(args, summaries[0], text, contact=False)
     for sim, _ in runs:
         if sim.event is not None:
             print(divergence_text(sim), file=sys.stderr)
