@@ -28,7 +28,7 @@ BAD = [
         "bundled set (icf_gs_loaded, icf_gs_loaded_calibrated, icf_gs_loaded_calibrated_sourced,"
         " icf_gs_sharma2013_inferred_absolute, icf_gs_sharma2013_inferred_relative)",
     ),
-    (["locus", "--output", ""], "--output is empty"),
+    (["locus", "--output", ""], "--output: the output folder is empty"),
     (["calibrate", "--conflict-size", "3"], "--conflict-size has no effect without --conflicts"),
     (["calibrate", "--conflicts", "--conflict-size", "5"], "must be between 1 and 4, got 5"),
 ]

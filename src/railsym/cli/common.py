@@ -172,6 +172,8 @@ def cant_base_of(args, *, cant_mm, deficiency=None):
     may go on (its base scales nothing but the deficiency shown)."""
     from ..curving.assessment import CANT_BASE_MM, cant_base_of_gauge
 
+    if args.gauge is not None:
+        track_of(args)  # a gauge off its domain is said as such, not as one without a base
     if args.cant_base is not None:
         return args.cant_base
     base = cant_base_of_gauge(args.gauge)

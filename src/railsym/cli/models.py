@@ -5,6 +5,8 @@ from __future__ import annotations
 import sys
 
 from .common import dry_run, load_vehicle, print_json, refuse, show
+from .options import refuse_unused
+from .registry import flags
 
 
 def register(command):
@@ -57,6 +59,9 @@ def cmd_params(args):
     from ..vehicle.parameters import bundled_sets, template
 
     model = load_model(args.model, backend=args.backend)
+    if args.template or not args.params and model.meta.default_parameter_set not in bundled_sets():
+        why = "with --template" if args.template else "without a parameter set (--params)"
+        refuse_unused(args, flags("profiles amplitude conicity_method"), why)
     if args.template:
         refuse(
             args.params or args.overrides or args.scale,

@@ -103,12 +103,13 @@ def bounded(low, high, what, *, unit="", closed="()", metavar=None):
 
     def read(text):
         t = text.strip()
-        value = _number(t[: -len(unit)] if unit and t.endswith(unit) else t, what)
+        value = _number(t[: -len(unit)] if unit and t.lower().endswith(unit.lower()) else t, what)
         above = value >= low if closed[0] == "[" else value > low
         below = value <= high if closed[1] == "]" else value < high
         if not (above and below):
-            raise ValueError(f"{what} must be in {closed[0]}{low:g}, {high:g}{closed[1]}"
-                             f"{' ' + unit if unit else ''}, got {value:g}")  # fmt: skip
+            ends = f"in {closed[0]}{low:g}, {high:g}{closed[1]}" if math.isfinite(high) else (
+                f"{'>=' if closed[0] == '[' else '>'} {low:g}")  # fmt: skip
+            raise ValueError(f"{what} must be {ends}{' ' + unit if unit else ''}, got {value:g}")
         return value
 
     return Kind(what, read, metavar or _METAVARS.get(unit, "X"), unit)
@@ -195,27 +196,20 @@ def _address(text):
     raise ValueError(f"{text!r}: expected 'local' or a scheduler address such as tcp://host:8786")
 
 
-def _profile(text):
-    """A built-in profile name (S1002, 60E1, EN15302-A, cone-1:40, ...) or a profile file
-    (CSV, two columns, SIMPACK .prw/.prr); read and checked when the contact is built."""
-    from ..contact.builtin import builtin_names
+def _profile(kind):
+    """A built-in `kind` ('wheel' or 'rail') profile's name or a profile file, read as the
+    contact will read it (contact.builtin.load_profile: names, cone-<slope>, CSV and
+    SIMPACK files)."""
 
-    t = text.strip()
-    if not t:
-        raise ValueError("a profile is needed: a built-in name or a file, got ''")
-    found = _what_is(t)
-    folder, file = found == "folder", found == "file"
-    if folder:
-        raise ValueError(f"{t} is a folder, not a profile file")
-    if file:
-        return t
-    names = {n.lower() for n in builtin_names()}
-    if t.lower() in names or re.fullmatch(r"cone-(1\s*[:/]\s*[0-9.]+|[0-9.]+)", t.lower()):
-        return t
-    raise ValueError(
-        f"{t!r} is neither a profile file nor a built-in profile ({', '.join(builtin_names())}, "
-        "cone-<slope>)"
-    )
+    def read(text):
+        from ..contact.builtin import load_profile
+
+        if not text.strip():
+            raise ValueError("a profile is needed: a built-in name or a file, got ''")
+        load_profile(text.strip(), kind=kind)
+        return text.strip()
+
+    return Kind(f"{kind} profile", read, "PROFILE")
 
 
 def _gauge(text):
@@ -275,9 +269,8 @@ def _factor_range(text):
     return name, low, high
 
 
-#: The fields of a --curve: its key, the value's kind, and the unit a value may end in.
-CURVE_FIELDS = {"R": ("radius", "m"), "cant": ("cant", "mm"),
-                "deficiency": ("cant_deficiency", "mm"), "speed": ("speed", "")}  # fmt: skip
+#: The fields of a --curve: its key and the value's kind (which reads the value's unit).
+CURVE_FIELDS = {"R": "radius", "cant": "cant", "deficiency": "cant_deficiency", "speed": "speed"}
 
 
 def _curve(text):
@@ -293,8 +286,7 @@ def _curve(text):
             raise ValueError(f"--curve {text!r}: {usage}")
         if key in fields:
             raise ValueError(f"--curve {text!r}: {key} given twice")
-        kind, unit = CURVE_FIELDS[key]
-        fields[key] = KINDS[kind].read(value.removesuffix(unit) if unit else value)
+        fields[key] = KINDS[CURVE_FIELDS[key]].read(value)
     if "cant" in fields and "deficiency" in fields:
         raise ValueError(f"--curve {text!r}: give cant or deficiency, not both")
     if not {"R", "speed"} <= set(fields) or not {"cant", "deficiency"} & set(fields):
@@ -329,7 +321,8 @@ KINDS = {
     "address": Kind("address", _address, "ADDRESS"),
     "point": Kind("point", parse_point, "NAME=X,Y,Z"),
     "value": Kind("value", lambda t: t if t.strip() else _number(t, "value"), "VALUE"),
-    "profile": Kind("profile", _profile, "PROFILE"),
+    "wheel_profile": _profile("wheel"),
+    "rail_profile": _profile("rail"),
     "gauge": Kind("gauge", _gauge, "GAUGE", "mm"),
     "inclination": Kind("inclination", _inclination, "1:N"),
     "amplitude": bounded(0.0, MAX_SHIFT_MM, "amplitude", unit="mm", closed="[]"),

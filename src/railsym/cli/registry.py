@@ -53,8 +53,9 @@ def _o(flag, help_text, **settings):
 
 
 def _n(flag, help_text, low, high, **settings):
-    """A count: a whole number from `low` to `high`."""
-    return Option(flag, help_text, {"type": count(low, high, flag), "metavar": "N"} | settings)
+    """A count: a whole number from `low` to `high` (said in its help)."""
+    settings = {"type": count(low, high, flag), "metavar": "N"} | settings
+    return Option(flag, f"{help_text}, {low} to {high}", settings)
 
 
 def _flag(flag, help_text):
@@ -94,17 +95,17 @@ OPTIONS = {
                   choices=("auto", "c", "numpy"), default="auto"),
     # the contact from profiles
     "wheel": _o("--wheel", "wheel profile: built-in (S1002, EN15302-A, cone-1:40, ...) or a "
-                "file (CSV y z in mm, .prw)", kind="profile"),
+                "file (CSV y z in mm, .prw)", kind="wheel_profile"),
     "rail": _o("--rail", "rail profile: built-in (60E1, EN15302-rail-A) or a file (CSV, .prr)",
-               kind="profile"),
+               kind="rail_profile"),
     "gauge": _o("--gauge", "track gauge: standard (1435 mm), indian-broad (1676), metre (1000) "
                 "or mm; needed with profiles", kind="gauge"),
     "flange_back": _o("--flange-back", "flange-back distance [mm] (default: the gauge's "
-                      "nominal one)", kind="flange_back"),
+                      "nominal one, 1360 at 1435 mm, 1600 at 1676 mm)", kind="flange_back"),
     "inclination": _o("--inclination", "rail inclination: 1:40 (default), 1:20, none or a "
                       "tangent", kind="inclination", default="1:40"),
     "wheel_right": _o("--wheel-right", "the right wheel's profile where it differs (EN 15302 "
-                      "Annex E9)", kind="profile"),
+                      "Annex E9)", kind="wheel_profile"),
     "rolling_radius": _o("--rolling-radius", "nominal rolling radius [mm] (default 460; the "
                          "left wheel's with --rolling-radius-right)", kind="rolling_radius"),
     "rolling_radius_right": _o("--rolling-radius-right", "the right wheel's rolling radius "
@@ -116,7 +117,8 @@ OPTIONS = {
                           "(Klingel, default) or C (regression)",
                           choices=("klingel", "regression"), default="klingel"),
     "amplitudes": _o("--amplitudes", "lateral amplitudes [mm]: conicity's table (default 1 2 3 "
-                     "4 6); sweep: the contact quasi-linearised at each", kind="amplitude",
+                     "4 6; its figure every 0.1 mm); sweep (with --wheel, --rail, no "
+                     "--parameter): the contact quasi-linearised at each", kind="amplitude",
                      nargs="+"),
     "roll": _flag("--roll", "the rigid wheelset touching both rails (default: level, EN 15302)"),
     "shifts": _o("--shifts", "lateral shifts [mm] of the profiles figure (default: 80 %% of "
@@ -148,8 +150,9 @@ OPTIONS = {
                         default=40),
     "start_amplitude": _o("--start-amplitude", "lateral amplitude of the first orbit (default "
                           "0.05mm)", kind="kick", default=5e-5),
-    "nonlinear_method": _o("--method", "the branch of limit cycles (default), fold (a ramp, "
-                           "then the branch down to its fold), ramp or excitation",
+    "nonlinear_method": _o("--method", "with --nonlinear: the branch of limit cycles "
+                           "(default), fold (a ramp, then the branch down to its fold), ramp "
+                           "or excitation",
                            choices=METHODS, default="branch"),
     "method_speeds": _o("--speeds", "ramp, fold: START END [km/h] (fold's default from 0.8 of "
                         "the Hopf speed); excitation: the speeds, or FROM TO with --step",
@@ -157,8 +160,8 @@ OPTIONS = {
     "excitation_step": _o("--step", "excitation: the step of --speeds FROM TO [km/h]",
                           kind="speed"),
     "kick": _o("--kick", "lateral kick of the leading wheelset at t = 0, e.g. 1mm (default "
-               f"{{default}}; a fold search's: {_SEARCH.kick_fraction:g} of the flange "
-               "clearance)", kind="kick", default=KICK_M),
+               f"{{default}}; a fold search's without --kick: {_SEARCH.kick_fraction:g} of the "
+               "flange clearance)", kind="kick", default=KICK_M),
     "ramp_rate": _o("--ramp-rate", "ramp, fold: deceleration [km/h per s] (default {default})",
                     kind="ramp_rate", default=RAMP_RATE / KMH),
     "duration": _o("--duration", "simulated time [s] (excitation: at each speed; default "
@@ -169,25 +172,27 @@ OPTIONS = {
                      kind="pattern", nargs="+"),
     "sensitivity_method": _o("--method", "exact eigenvalue derivatives (default) or fd, "
                              "central differences", choices=("exact", "fd"), default="exact"),
-    "fd_step": _o("--step", "relative step of --method fd (default 0.05)", kind="relative_step",
-                  default=0.05),
+    "fd_step": _o("--step", "relative step of --method fd, in (0, 0.5) (default 0.05)",
+                  kind="relative_step", default=0.05),
     "parameter": _o("--parameter", "parameter to sweep", kind="name"),
     "values": _o("--values", "values (units allowed, e.g. '5 MN/m')", kind="value", nargs="+"),
-    "percent": _o("--percent", "9 values from -X %% to +X %%", kind="percent"),
+    "percent": _o("--percent", "9 values from -X %% to +X %% of the current value",
+                  kind="percent"),
     "map": _flag("--map", "stability map over parameter x speed"),
     "nonlinear_sweep": _flag("--nonlinear", "the nonlinear critical speed and Hopf kind beside "
                              "the linear one; --parameter may be friction, inclination, "
                              "flange_back"),
-    "workers": _n("--workers", "local worker processes, or a local Dask cluster's (default 1)",
-                  1, 1024, default=1),
+    "workers": _n("--workers", "local worker processes, or a local Dask cluster's (default 1; "
+                  "sweep: with --nonlinear)", 1, 1024, default=1),
     "scheduler": _o("--scheduler", "a Dask scheduler's address, or 'local'", kind="address"),
     # curves
-    "curve": _o("--curve", f"a steady curve: {_CURVE} (repeatable)", kind="curve",
-                action="append", default=[]),
+    "curve": _o("--curve", f"a steady curve: {_CURVE} (repeatable: the worst over the curves; "
+                "report: with --tradeoff)", kind="curve", action="append", default=[]),
     "objective": _o("--objective", "the curving objective, the largest over axles and wheels "
                     "(default T_gamma)", choices=tuple(OBJECTIVES), default="T_gamma"),
     "cant_base": _o("--cant-base", "the base cant is measured over [mm] (default by --gauge: "
-                    "1500 standard, 1750 indian-broad)", kind="millimetres", metavar="MM"),
+                    "1500 standard, 1750 indian-broad; a TOML layout gives its own)",
+                    kind="millimetres", metavar="MM"),
     "radius": _o("--radius", "curve radius [m]", kind="radius", metavar="M"),
     "radii": _o("--radii", f"radii to sweep [m], at most {MAX_CURVES}", kind="radius",
                 nargs="+", metavar="M"),
@@ -256,9 +261,10 @@ OPTIONS = {
     "ramp": _o("--ramp", "speed from START to END over the run [km/h]", kind="speed", nargs=2,
                metavar=("START", "END")),
     "track_record": _o("--track-record", "a measured record: CSV of distance and alignment, "
-                       "cross_level, vertical, gauge with units", kind="file"),
-    "layout": _o("--layout", "a track layout (CSV points with --cant-base, or TOML segments)",
-                 kind="file"),
+                       "cross_level, vertical, gauge, each column named with its unit "
+                       "(distance_m,alignment_mm,...)", kind="file"),
+    "layout": _o("--layout", "a track layout (CSV points with --cant-base, or TOML segments); "
+                 "the rearmost axle starts on its first point", kind="file"),
     "curve_radius": _o("--curve", f"one curve of radius R [m] between {STRAIGHT_M:g} m "
                        "straights; with --cant", kind="radius", metavar="R"),
     "transition": _o("--transition", f"the curve's transitions [m] (default {TRANSITION_M:g})",

@@ -214,12 +214,14 @@ class SensitiveModes:
     names: tuple
 
     def as_dict(self, *, shapes=False) -> dict:
+        """The modes as ModalResult.as_dict gives them, each with its 'sensitivity'."""
         found = self.modal.as_dict(shapes=shapes)
         for entry, moves in zip(found["modes"], self.moves, strict=True):
             entry["sensitivity"] = moves.as_dict(self.names)
         return found
 
     def text(self, vehicle) -> str:
+        """The table of modes, then what moves each most."""
         by_mode = {id(m): s for m, s in zip(self.modal.modes, self.moves, strict=True)}
         moved = sensitivities_text(self.modal.pairs, by_mode, self.names)
         return self.modal.text(vehicle) + "\n" + moved

@@ -19,7 +19,7 @@ def check_folder(text) -> str:
     """A folder to write into, checked before anything runs: it may not exist yet, but it
     must be creatable where it would be (InputError otherwise)."""
     if not str(text).strip():
-        raise InputError("--output is empty: give a folder for the files written")
+        raise InputError("the output folder is empty: give a folder for the files written")
     path = Path(text)
     try:
         if path.exists() and not path.is_dir():
@@ -37,12 +37,12 @@ def check_folder(text) -> str:
 def check_page(text) -> str:
     """An HTML page to write: named .html, not a folder, in a folder check_folder takes."""
     if not str(text).strip():
-        raise InputError("--output is empty: give the page to write, e.g. modes.html")
+        raise InputError("the page is empty: give the page to write, e.g. modes.html")
     path = Path(text)
     if path.is_dir():
         raise InputError(f"{text} is a folder: give the page in it, e.g. {text}/modes.html")
     if path.suffix.lower() not in (".html", ".htm"):
-        raise InputError(f"--output {text!r}: the page is an HTML file, name it e.g. modes.html")
+        raise InputError(f"page {text!r}: the page is an HTML file, name it e.g. modes.html")
     check_folder(str(path.parent))
     return str(text)
 

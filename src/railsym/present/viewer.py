@@ -311,11 +311,13 @@ class ModePage:
     seconds: float
 
     def as_dict(self) -> dict:
+        """Where the page is, its size, its speeds [km/h] and the seconds it took."""
         return {"page": str(self.path), "bytes": self.path.stat().st_size,
                 "seconds": round(self.seconds, 3),
                 "speeds_km_h": [round(v / KMH, 6) for v in self.speeds]}  # fmt: skip
 
     def text(self) -> str:
+        """Two lines: what the page shows, and where it was written."""
         low, high, count = self.speeds[0] / KMH, self.speeds[-1] / KMH, len(self.speeds)
         return (f"{self.title}: modes at {count} speed{'s' if count > 1 else ''} ({low:g}-"
                 f"{high:g} km/h)\npage written: {self.path} ({self.path.stat().st_size / 1e3:.0f}"

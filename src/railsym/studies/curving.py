@@ -48,9 +48,9 @@ class CurvingRows:
     def speed_column(self):
         return self.base.speed_column
 
-    @property
-    def chunk(self):
-        return self.base.chunk
+    def chunk(self, workers=None) -> int:
+        """Rows per written chunk by default: the base's."""
+        return self.base.chunk(workers)
 
     @property
     def speed_range(self):

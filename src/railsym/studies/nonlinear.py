@@ -231,7 +231,12 @@ class FoldRows:
     how: Search = field(default_factory=Search)
     columns: ClassVar = FOLD_COLUMNS
     speed_column: ClassVar = "nonlinear_critical_speed_km_h"
-    chunk: ClassVar = NONLINEAR_CHUNK  # rows take seconds each: a few a chunk
+
+    @staticmethod
+    def chunk(workers=None) -> int:
+        """Rows per written chunk by default: rows of seconds, one a worker (at least
+        NONLINEAR_CHUNK)."""
+        return max(NONLINEAR_CHUNK, workers or 1)
 
     def key(self) -> dict:
         """What fixes the rows beyond the design (in the study's digest): the settings,

@@ -164,7 +164,11 @@ class LinearRows:
     speed_range: tuple = SPEED_RANGE
     columns: ClassVar = LINEAR_COLUMNS
     speed_column: ClassVar = "linear_critical_speed_km_h"
-    chunk: ClassVar = LINEAR_CHUNK  # rows per written chunk by default
+
+    @staticmethod
+    def chunk(workers=None) -> int:
+        """Rows per written chunk by default: rows of milliseconds, many at a time."""
+        return LINEAR_CHUNK
 
     def key(self):
         """What fixes a row beyond the design (None: nothing, so old studies resume)."""
@@ -283,10 +287,10 @@ def run(
 
     Rows run serially, in `workers` local processes, or on a Dask cluster: `scheduler` is
     its address, or "local" for a dask.distributed LocalCluster on this machine. Rows
-    are written `chunk` at a time, by default the rows' own (`evaluate.chunk`) but at
-    least one a worker."""
+    are written `chunk` at a time, by default as many as the rows say (`evaluate.chunk`
+    of the workers: LINEAR_CHUNK, or for FoldRows one a worker, at least NONLINEAR_CHUNK)."""
     folder = Path(folder)
-    chunk = max(evaluate.chunk, workers or 1) if chunk is None else chunk
+    chunk = getattr(evaluate, "chunk", LinearRows.chunk)(workers) if chunk is None else chunk
     meta_path = folder / "study.json"
     low, high = evaluate.speed_range
     meta = {
