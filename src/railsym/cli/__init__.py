@@ -104,8 +104,8 @@ def build_parser():
 
     parser = Parser(
         prog="railsym",
-        description="Linear stability analysis of rail vehicles "
-        "(speeds in km/h on the command line).",
+        description="Rail vehicle dynamics from generated models: linear and nonlinear "
+        "stability, ride and curving (speeds in km/h on the command line).",
     )
     parser.add_argument("--version", action="version", version=f"railsym {__version__}")
     _global_options(parser, default=False)
@@ -118,7 +118,7 @@ def build_parser():
         registry, `defaults` by option name)."""
         p = sub.add_parser(
             name,
-            help=help_text,
+            help=re.split(r": |; ", help_text, maxsplit=1)[0],  # the list shows what it is
             description=help_text,
             formatter_class=argparse.RawDescriptionHelpFormatter,
             epilog=f"example: {EXAMPLES[name]}",

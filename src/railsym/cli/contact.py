@@ -21,9 +21,8 @@ def register(command):
     )
     command(
         "conicity",
-        "equivalent conicity against the amplitude of the wheelset's "
-        "lateral oscillation, EN 15302 Annex B (Klingel) and Annex C (regression) (CSV, "
-        "PNG, JSON)",
+        "equivalent conicity against the amplitude of the wheelset's lateral "
+        "oscillation: EN 15302 Annex B (Klingel) and Annex C (regression); CSV, PNG, JSON",
         cmd_conicity,
         "profiles amplitudes output",
     )

@@ -20,9 +20,9 @@ from .nonlinear import base_vehicle, check_two_point, nonlinear_contact
 def register(command):
     command(
         "curving",
-        "steady curving: the vehicle's equilibrium on a circular curve with "
-        "cant at a speed (nonlinear contact from the profiles, Newton with continuation "
-        "in the curve, or --linear), per axle its shift and angle of attack, per wheel "
+        "steady curving, the vehicle's equilibrium on a circular curve with "
+        "cant at a speed: nonlinear contact from the profiles (Newton with continuation "
+        "in the curve) or --linear; per axle its shift and angle of attack, per wheel "
         "Y, Q, Y/Q, T gamma and flange contact, and the EN 14363 / Nadal criteria (exit "
         "status 1 where a curve has no converged equilibrium)",
         cmd_curving,

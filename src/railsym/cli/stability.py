@@ -39,16 +39,16 @@ def register(command):
     )
     command(
         "locus",
-        "root locus and damping/frequency against speed (CSV and PNG), modes "
+        "root locus and damping/frequency against speed: CSV and PNG, modes "
         "tracked by eigenvector similarity",
         cmd_locus,
         "analysis speed_range locus_points output",
     )
     command(
         "sensitivity",
-        "elasticity of the linear critical speed to each parameter "
-        "(ranked table, CSV, tornado plot), or with --curve of a curving objective "
-        "(exact, by the implicit-function theorem on the steady state)",
+        "elasticity of the linear critical speed to each parameter, or with --curve of a "
+        "curving objective: a ranked table, CSV and tornado plot (exact, by the "
+        "implicit-function theorem on the steady state)",
         cmd_sensitivity,
         "analysis speed_range parameters sensitivity_method fd_step curve curving_objective output",
         contact_smoothing=CURVING_SMOOTHING_MM,

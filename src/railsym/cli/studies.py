@@ -12,10 +12,10 @@ from .registry import FOLD_SEARCH_DEFAULTS, flags, namespace_with
 def register(command):
     command(
         "study",
-        "linear critical speed of many parameter sets (Monte Carlo, grid or "
-        "one-at-a-time), or with --nonlinear and profiles their nonlinear critical "
-        "speed, written in chunks to DIR/study.csv (or DIR/study.parquet); rerun to "
-        "resume, or with more --samples to extend",
+        "linear critical speed of many parameter sets, or with --nonlinear and profiles "
+        "their nonlinear critical speed: Monte Carlo, grid or one-at-a-time, written in "
+        "chunks to DIR/study.csv (or DIR/study.parquet); rerun to resume, or with more "
+        "--samples to extend",
         cmd_study,
         "analysis speed_range design vary samples levels seed chunk format nonlinear_rows "
         "creep contact_smoothing fold_search curve cant_base where_rows_run output",
@@ -23,8 +23,8 @@ def register(command):
     )
     command(
         "calibrate",
-        "fit the declared uncertain parameters to target figures (default "
-        "for icf37: Sharma 2013) and save the fitted parameter set",
+        "fit the declared uncertain parameters to target figures and save the fitted "
+        "parameter set (by default for icf37, Sharma 2013's figures)",
         cmd_calibrate,
         "analysis calibration fit_samples starts conflicts conflict_size output",
     )
