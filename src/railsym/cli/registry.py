@@ -187,7 +187,8 @@ OPTIONS = {
     "scheduler": _o("--scheduler", "a Dask scheduler's address, or 'local'", kind="address"),
     # curves
     "curve": _o("--curve", f"a steady curve: {_CURVE} (repeatable: the worst over the curves; "
-                "report: with --tradeoff)", kind="curve", action="append", default=[]),
+                "sensitivity: one; report: with --tradeoff)", kind="curve", action="append",
+                default=[]),
     "objective": _o("--objective", "the curving objective, the largest over axles and wheels "
                     "(default T_gamma)", choices=tuple(OBJECTIVES), default="T_gamma"),
     "cant_base": _o("--cant-base", "the base cant is measured over [mm] (default by --gauge: "
