@@ -61,5 +61,6 @@ def cmd_curving(args):
     summary = {"model": vehicle.name, "parameter_set": vehicle.parameter_set,
                "contact": contact.words(), "curves": found}  # fmt: skip
     show(args, summary, "\n".join(r.text() for r in results), files)
-    if unconverged_text(results):
-        raise AnalysisError(unconverged_text(results))
+    failed = unconverged_text(results)
+    if failed:
+        raise AnalysisError(failed)

@@ -59,7 +59,8 @@ def cmd_params(args):
     from ..vehicle.parameters import bundled_sets, template
 
     model = load_model(args.model, backend=args.backend)
-    if args.template or not args.params and model.meta.default_parameter_set not in bundled_sets():
+    needs_set = not args.params and model.meta.default_parameter_set not in bundled_sets()
+    if args.template or needs_set:
         why = "with --template" if args.template else "without a parameter set (--params)"
         refuse_unused(args, flags("profiles amplitude conicity_method"), why)
     if args.template:
@@ -72,7 +73,7 @@ def cmd_params(args):
         if args.json:
             return print_json(listing.template_data(model))
         return sys.stdout.write(template(model.meta)) and None
-    if not args.params and model.meta.default_parameter_set not in bundled_sets():
+    if needs_set:
         if dry_run(args):
             return 0
         found = listing.needed(model)

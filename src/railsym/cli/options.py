@@ -116,7 +116,7 @@ def bounded(low, high, what, *, unit="", closed="()", metavar=None):
 
 
 _METAVARS = {"mm": "MM", "s": "S", "m": "M", "Hz": "HZ", "%": "PERCENT"}
-_MILLIMETRES = bounded(0.0, math.inf, "gauge", unit="mm")
+_GAUGE_MM = bounded(0.0, math.inf, "gauge", unit="mm")
 
 
 def _speed(text):
@@ -218,7 +218,7 @@ def _gauge(text):
     from ..contact.track import GAUGES
 
     t = text.strip()
-    return t.lower() if t.lower() in GAUGES else _MILLIMETRES.read(t)
+    return t.lower() if t.lower() in GAUGES else _GAUGE_MM.read(t)
 
 
 def _inclination(text):

@@ -309,10 +309,11 @@ class ModePage:
     title: str
     speeds: tuple
     seconds: float
+    size: int  # bytes
 
     def as_dict(self) -> dict:
         """Where the page is, its size, its speeds [km/h] and the seconds it took."""
-        return {"page": str(self.path), "bytes": self.path.stat().st_size,
+        return {"page": str(self.path), "bytes": self.size,
                 "seconds": round(self.seconds, 3),
                 "speeds_km_h": [round(v / KMH, 6) for v in self.speeds]}  # fmt: skip
 
@@ -320,7 +321,7 @@ class ModePage:
         """Two lines: what the page shows, and where it was written."""
         low, high, count = self.speeds[0] / KMH, self.speeds[-1] / KMH, len(self.speeds)
         return (f"{self.title}: modes at {count} speed{'s' if count > 1 else ''} ({low:g}-"
-                f"{high:g} km/h)\npage written: {self.path} ({self.path.stat().st_size / 1e3:.0f}"
+                f"{high:g} km/h)\npage written: {self.path} ({self.size / 1e3:.0f}"
                 f" kB in {self.seconds:.1f} s)")  # fmt: skip
 
 
@@ -332,7 +333,7 @@ def write_page(vehicle, out, name, *, speeds, initial=None, grid=None) -> ModePa
     html = page_html(page_data(vehicle, speeds, initial=initial, grid=grid))
     path = out.write_text(name, html)
     title = f"{vehicle.title}, parameter set {vehicle.parameter_set}"
-    return ModePage(path, title, tuple(speeds), time.perf_counter() - start)
+    return ModePage(path, title, tuple(speeds), time.perf_counter() - start, path.stat().st_size)
 
 
 def write_simulation_page(sim, out, name="simulation.html", **options) -> Path:

@@ -36,7 +36,7 @@ from .tables import FORMATS, LINEAR_COLUMNS, open_table, read_column, require_py
 #: A design larger than this is refused: its size is a typing mistake, not a study.
 MAX_ROWS = 1_000_000
 #: Rows per written chunk of a study, and the least of a nonlinear one.
-LINEAR_CHUNK, NONLINEAR_CHUNK = 50, 4  # rows a written chunk: LinearRows's, FoldRows's
+LINEAR_CHUNK, NONLINEAR_CHUNK = 50, 4
 
 
 @dataclass
